@@ -1,0 +1,2 @@
+// placeholder, replaced by the command table
+int main() { return 0; }

@@ -1,0 +1,32 @@
+// Image: a dense float image, row-major, interleaved channels.
+// Values are whatever the producer says: linear radiance for renders and EXR,
+// [0, 1] for 8/16-bit files read as such (see io/image_io.h).
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+namespace hairfab {
+
+struct Image {
+  int width = 0, height = 0, channels = 0;
+  std::vector<float> data;  // height * width * channels
+
+  Image() = default;
+  Image(int w, int h, int c, float fill = 0.f)
+      : width(w), height(h), channels(c), data(static_cast<std::size_t>(w) * h * c, fill) {}
+
+  float& at(int x, int y, int c = 0) {
+    return data[(static_cast<std::size_t>(y) * width + x) * channels + c];
+  }
+  float at(int x, int y, int c = 0) const {
+    return data[(static_cast<std::size_t>(y) * width + x) * channels + c];
+  }
+  bool empty() const { return data.empty(); }
+};
+
+// sRGB transfer functions (IEC 61966-2-1).
+float srgb_to_linear(float v);
+float linear_to_srgb(float v);
+
+}  // namespace hairfab

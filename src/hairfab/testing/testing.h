@@ -1,0 +1,161 @@
+// Test helpers shared by every module's tests: procedural fixtures built in
+// code (COLMAP's SynthesizeDataset habit), the real-data folder, temporary
+// folders and parser mutation drivers.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <random>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <unistd.h>
+
+#include "hairfab/core/strands.h"
+#include "hairfab/core/trimesh.h"
+#include "hairfab/util/error.h"
+
+#ifndef HAIRFAB_SHARED_DATA
+#define HAIRFAB_SHARED_DATA "../shared/data/hair"
+#endif
+
+namespace hairfab::testing {
+
+// Path of a file in ../shared/data/hair (may not exist).
+inline std::filesystem::path shared_data(const std::string& name) {
+  return std::filesystem::path(HAIRFAB_SHARED_DATA) / name;
+}
+
+// Skips the current test when a real data file is absent.
+#define HAIRFAB_REQUIRE_SHARED_DATA(name)                                     \
+  do {                                                                        \
+    if (!std::filesystem::exists(::hairfab::testing::shared_data(name)))      \
+      GTEST_SKIP() << "real data file " << (name) << " not found in "         \
+                   << HAIRFAB_SHARED_DATA;                                    \
+  } while (0)
+
+// A fresh, empty folder removed when the object dies.
+class TempDir {
+ public:
+  TempDir() {
+    static int counter = 0;
+    path_ = std::filesystem::temp_directory_path() /
+            ("hairfab_test_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
+    std::filesystem::remove_all(path_);
+    std::filesystem::create_directories(path_);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
+  }
+  const std::filesystem::path& path() const { return path_; }
+  std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
+
+ private:
+  std::filesystem::path path_;
+};
+
+// num_strands helical strands of points_per_strand points each (varying
+// when vary_counts), rooted on a unit sphere, with thickness and colors
+// filled. Deterministic for a seed.
+inline Strands make_helix_strands(std::size_t num_strands, std::size_t points_per_strand,
+                                  std::uint64_t seed = 1, bool vary_counts = false) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<float> u(0.f, 1.f);
+  Strands s;
+  s.unit = LengthUnit::kCentimeter;
+  for (std::size_t i = 0; i < num_strands; ++i) {
+    std::size_t n = points_per_strand;
+    if (vary_counts) n = 2 + static_cast<std::size_t>(u(rng) * points_per_strand);
+    float theta = 2.f * float(M_PI) * u(rng), phi = 0.5f * float(M_PI) * u(rng);
+    Vec3f root(std::sin(phi) * std::cos(theta), std::cos(phi), std::sin(phi) * std::sin(theta));
+    std::vector<Vec3f> pts;
+    for (std::size_t k = 0; k < n; ++k) {
+      float t = static_cast<float>(k) / static_cast<float>(std::max<std::size_t>(n - 1, 1));
+      pts.push_back(root * (1.f + 0.2f * t) +
+                    Vec3f(0.05f * std::cos(12.f * t), -2.f * t, 0.05f * std::sin(12.f * t)));
+      s.thickness.push_back(0.01f * (1.f - 0.5f * t));
+      s.colors.push_back(Vec3f(u(rng), u(rng), u(rng)));
+    }
+    s.add_strand(pts);
+  }
+  return s;
+}
+
+// Axis-aligned closed box mesh [lo, hi]^3 with outward faces (12 triangles).
+inline TriMesh make_box_mesh(const Vec3f& lo, const Vec3f& hi) {
+  TriMesh m;
+  for (int i = 0; i < 8; ++i)
+    m.positions.emplace_back(i & 1 ? hi.x() : lo.x(), i & 2 ? hi.y() : lo.y(),
+                             i & 4 ? hi.z() : lo.z());
+  m.faces = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+             {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+  return m;
+}
+
+// Runs parse on every prefix of bytes (truncation at every position). Each
+// call must either succeed or throw hairfab::Error; anything else (another
+// exception type, a crash under ASan) fails the test.
+inline void expect_truncations_are_safe(
+    std::span<const char> bytes, const std::function<void(std::span<const char>)>& parse,
+    std::size_t step = 1) {
+  for (std::size_t n = 0; n < bytes.size(); n += step) {
+    try {
+      parse(bytes.first(n));
+    } catch (const hairfab::Error&) {
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << "truncation at " << n << " threw a non-hairfab exception: " << e.what();
+      return;
+    }
+  }
+}
+
+// Flips `flips_per_trial` random bits, `trials` times; same contract.
+inline void expect_bit_flips_are_safe(std::span<const char> bytes,
+                                      const std::function<void(std::span<const char>)>& parse,
+                                      int trials = 500, int flips_per_trial = 4,
+                                      std::uint64_t seed = 7) {
+  std::mt19937_64 rng(seed);
+  std::vector<char> copy(bytes.begin(), bytes.end());
+  if (copy.empty()) return;
+  for (int t = 0; t < trials; ++t) {
+    std::vector<char> m = copy;
+    for (int f = 0; f < flips_per_trial; ++f) {
+      std::size_t byte = rng() % m.size();
+      m[byte] = static_cast<char>(m[byte] ^ (1 << (rng() % 8)));
+    }
+    try {
+      parse(m);
+    } catch (const hairfab::Error&) {
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << "bit-flip trial " << t << " threw a non-hairfab exception: " << e.what();
+      return;
+    }
+  }
+}
+
+// Point-for-point comparison of strand geometry within tol (absolute).
+inline ::testing::AssertionResult strands_match(const Strands& a, const Strands& b, float tol) {
+  if (a.num_strands() != b.num_strands())
+    return ::testing::AssertionFailure()
+           << "strand counts differ: " << a.num_strands() << " vs " << b.num_strands();
+  for (std::size_t s = 0; s < a.num_strands(); ++s) {
+    if (a.strand_size(s) != b.strand_size(s))
+      return ::testing::AssertionFailure() << "strand " << s << " has " << a.strand_size(s)
+                                           << " vs " << b.strand_size(s) << " points";
+    for (std::size_t k = 0; k < a.strand_size(s); ++k) {
+      float d = (a.strand(s)[k] - b.strand(s)[k]).cwiseAbs().maxCoeff();
+      if (!(d <= tol))
+        return ::testing::AssertionFailure() << "strand " << s << " point " << k << " differs by "
+                                             << d << " (tol " << tol << ")";
+    }
+  }
+  return ::testing::AssertionSuccess();
+}
+
+}  // namespace hairfab::testing
