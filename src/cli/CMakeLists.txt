@@ -4,3 +4,9 @@ target_link_libraries(hairfab PRIVATE hairfab::io hairfab::strands hairfab::geom
                       CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(hairfab PRIVATE HAIRFAB_VERSION="${PROJECT_VERSION}")
 hairfab_target_defaults(hairfab)
+
+if(HAIRFAB_BUILD_TESTS)
+  add_test(NAME cli COMMAND bash ${PROJECT_SOURCE_DIR}/tests/cli_test.sh $<TARGET_FILE:hairfab>
+           ${HAIRFAB_SHARED_DATA})
+  set_tests_properties(cli PROPERTIES TIMEOUT 600)
+endif()

@@ -1,0 +1,81 @@
+// The command table of the `hairfab` binary (COLMAP's exe/colmap.cc model):
+// each subcommand lives in its own file, registers its flags into an options
+// struct and returns a function that calls the library.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "hairfab/core/strands.h"
+#include "hairfab/core/trimesh.h"
+#include "hairfab/io/mesh_io.h"
+#include "hairfab/io/strand_io.h"
+#include "hairfab/util/error.h"
+#include "hairfab/util/log.h"
+
+namespace hairfab::cli {
+
+// A usage error detected after parsing (exit code 2), e.g. conflicting flags.
+class UsageError : public Error {
+ public:
+  explicit UsageError(const std::string& what) : Error(what) {}
+};
+
+struct Command {
+  std::string name;
+  std::string summary;
+  // Adds the subcommand's flags to `app`; the returned function runs it and
+  // returns the exit code.
+  std::function<std::function<int()>(CLI::App& app)> setup;
+};
+
+// All commands, in the order `hairfab help` lists them.
+std::vector<Command> all_commands();
+
+// Per-command registration functions (one file each).
+Command make_info_command();
+Command make_convert_command();
+Command make_resample_command();
+Command make_smooth_command();
+Command make_subsample_command();
+Command make_filter_command();
+Command make_transform_command();
+Command make_autofix_command();
+Command make_penetration_command();
+Command make_tubify_command();
+Command make_generate_command();
+Command make_demo_command();
+
+// Shared flag helpers ------------------------------------------------------
+
+// Input strands with an optional --from format override.
+struct StrandInput {
+  std::string path;
+  std::string from;
+  void add(CLI::App& app, const std::string& description = "input strand file");
+  Strands read() const;
+};
+
+// Output strands: -o PATH, --to FORMAT, --ascii.
+struct StrandOutput {
+  std::string path;
+  std::string to;
+  bool ascii = false;
+  void add(CLI::App& app, bool required = true);
+  void write(const Strands& strands) const;
+};
+
+std::optional<io::StrandFormat> strand_format_flag(const std::string& value, const std::string& flag);
+std::optional<io::MeshFormat> mesh_format_flag(const std::string& value, const std::string& flag);
+
+// Parses "x,y,z" (flag names the option in errors).
+Eigen::Vector3d parse_vec3(const std::string& text, const std::string& flag);
+
+// Logs one line to stderr unless --quiet.
+void say(const std::string& message);
+
+}  // namespace hairfab::cli

@@ -1,0 +1,72 @@
+#include <sstream>
+
+#include "command.h"
+#include "hairfab/util/log.h"
+
+namespace hairfab::cli {
+
+std::vector<Command> all_commands() {
+  return {make_info_command(),      make_convert_command(),    make_resample_command(),
+          make_smooth_command(),    make_subsample_command(),  make_filter_command(),
+          make_transform_command(), make_autofix_command(),    make_penetration_command(),
+          make_tubify_command(),    make_generate_command(),   make_demo_command()};
+}
+
+std::optional<io::StrandFormat> strand_format_flag(const std::string& value,
+                                                   const std::string& flag) {
+  if (value.empty()) return std::nullopt;
+  if (auto f = io::parse_strand_format(value)) return f;
+  throw UsageError(flag + ": unknown strand format '" + value +
+                   "' (expected data, hair, tfx, bin, ply, obj or npy)");
+}
+
+std::optional<io::MeshFormat> mesh_format_flag(const std::string& value, const std::string& flag) {
+  if (value.empty()) return std::nullopt;
+  if (auto f = io::parse_mesh_format(value)) return f;
+  throw UsageError(flag + ": unknown mesh format '" + value + "' (expected ply, obj, stl or 3mf)");
+}
+
+void StrandInput::add(CLI::App& app, const std::string& description) {
+  app.add_option("input", path, description)->required();
+  app.add_option("--from", from, "Input format, overriding the extension (data|hair|tfx|bin|ply|obj|npy)");
+}
+
+Strands StrandInput::read() const {
+  return io::read_strands(path, strand_format_flag(from, "--from"));
+}
+
+void StrandOutput::add(CLI::App& app, bool required) {
+  auto* o = app.add_option("-o,--output", path, "Output strand file (format from the extension)");
+  if (required) o->required();
+  app.add_option("--to", to, "Output format, overriding the extension (data|hair|tfx|bin|ply|obj|npy)");
+  app.add_flag("--ascii", ascii, "Write PLY as ascii instead of binary");
+}
+
+void StrandOutput::write(const Strands& strands) const {
+  io::write_strands(strands, path, strand_format_flag(to, "--to"), {.ascii = ascii});
+  say("wrote " + path + " (" + std::to_string(strands.num_strands()) + " strands, " +
+      std::to_string(strands.num_points()) + " points)");
+}
+
+Eigen::Vector3d parse_vec3(const std::string& text, const std::string& flag) {
+  std::vector<double> v;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    try {
+      std::size_t used = 0;
+      double x = std::stod(item, &used);
+      if (used != item.size() || !std::isfinite(x)) throw std::invalid_argument(item);
+      v.push_back(x);
+    } catch (const std::exception&) {
+      throw UsageError(flag + ": '" + item + "' is not a finite number");
+    }
+  }
+  if (v.size() == 1) return Eigen::Vector3d::Constant(v[0]);
+  if (v.size() != 3) throw UsageError(flag + ": expected x,y,z, got '" + text + "'");
+  return {v[0], v[1], v[2]};
+}
+
+void say(const std::string& message) { log_info(message); }
+
+}  // namespace hairfab::cli

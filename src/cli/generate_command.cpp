@@ -1,0 +1,168 @@
+// hairfab generate: procedural hairstyles on the built-in parametric head or
+// a given head mesh (the project's embedded default data), and
+// hairfab demo: the main job on that data, written into demo_out/.
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "command.h"
+#include "hairfab/geometry/parametric_head.h"
+#include "hairfab/strands/hairstyle_generator.h"
+#include "hairfab/strands/strand_stats.h"
+#include "hairfab/strands/subsample.h"
+#include "hairfab/strands/tubify.h"
+#include "hairfab/util/timer.h"
+
+namespace hairfab::cli {
+namespace {
+
+struct GenerateFlags {
+  HairstyleOptions hair;
+  std::string style = "straight";
+  std::string head_in, head_out;
+  int head_resolution = 48;
+  // Style overrides: CLI11 cannot bind std::optional<float> directly.
+  float length = 0, gravity = -1, wave_amplitude = -1, wave_length = 0, curl_radius = -1,
+        curl_frequency = -1, frizz = -1, clumping = -1;
+
+  void add(CLI::App& app) {
+    app.add_option("--style", style, "straight, wavy, curly, long or short")
+        ->check(CLI::IsMember({"straight", "wavy", "curly", "long", "short"}))
+        ->capture_default_str();
+    app.add_option("--count", hair.count, "Number of strands, in [1, 2000000]")
+        ->capture_default_str();
+    app.add_option("--points", hair.points_per_strand, "Points per strand, in [2, 10000]")
+        ->capture_default_str();
+    app.add_option("--seed", hair.seed, "Random seed (same seed, same hair)")->capture_default_str();
+    app.add_option("--length", length, "Strand length in cm (default: the style's)");
+    app.add_option("--length-variation", hair.length_variation,
+                   "Relative length spread, in [0, 0.95]")
+        ->capture_default_str();
+    app.add_option("--gravity", gravity, "0: strands follow the scalp normal, 1: full droop");
+    app.add_option("--wave-amplitude", wave_amplitude, "Wave amplitude in cm");
+    app.add_option("--wave-length", wave_length, "Wave period along the strand in cm");
+    app.add_option("--curl-radius", curl_radius, "Curl (helix) radius in cm");
+    app.add_option("--curl-frequency", curl_frequency, "Curl turns per 10 cm of strand");
+    app.add_option("--frizz", frizz, "Random per-point jitter in cm");
+    app.add_option("--clumping", clumping, "Pull toward clump guide strands, in [0, 1]");
+    app.add_option("--clumps", hair.num_clumps, "Number of clumps")->capture_default_str();
+    app.add_option("--thickness", hair.thickness, "Fibre diameter in cm")->capture_default_str();
+    app.add_option("--head", head_in, "Grow on this head mesh instead of the built-in head");
+    app.add_option("--head-out", head_out, "Also write the head mesh here (ply|obj|stl|3mf)");
+    app.add_option("--head-resolution", head_resolution,
+                   "Tessellation of the built-in head mesh, in [4, 512]")
+        ->capture_default_str();
+  }
+
+  HairstyleOptions options() const {
+    HairstyleOptions h = hair;
+    h.style = *parse_hair_style(style);
+    if (length != 0) h.length = length;
+    if (gravity >= 0) h.gravity = gravity;
+    if (wave_amplitude >= 0) h.wave_amplitude = wave_amplitude;
+    if (wave_length != 0) h.wave_length = wave_length;
+    if (curl_radius >= 0) h.curl_radius = curl_radius;
+    if (curl_frequency >= 0) h.curl_frequency = curl_frequency;
+    if (frizz >= 0) h.frizz = frizz;
+    if (clumping >= 0) h.clumping = clumping;
+    h.validate();
+    return h;
+  }
+};
+
+// Generates on the requested head; fills `head_mesh` with the head.
+Strands generate(const GenerateFlags& f, TriMesh& head_mesh) {
+  HairstyleOptions opts = f.options();
+  if (f.head_resolution < 4 || f.head_resolution > 512)
+    throw InvalidArgument("--head-resolution", "must be in [4, 512]");
+  if (!f.head_in.empty()) {
+    head_mesh = io::read_mesh(f.head_in);
+    return generate_hairstyle(opts, head_mesh);
+  }
+  ParametricHead head;
+  head_mesh = head.mesh(f.head_resolution);
+  return generate_hairstyle(opts, head);
+}
+
+}  // namespace
+
+Command make_generate_command() {
+  struct Opts {
+    GenerateFlags gen;
+    StrandOutput out;
+  };
+  auto o = std::make_shared<Opts>();
+  return {"generate", "Grow a procedural hairstyle (cm, +y up, +z front)", [o](CLI::App& app) {
+            o->out.add(app);
+            o->gen.add(app);
+            return [o] {
+              Timer t;
+              TriMesh head;
+              Strands s = generate(o->gen, head);
+              say("generated " + std::to_string(s.num_strands()) + " strands in " +
+                  std::to_string(t.seconds()) + " s");
+              o->out.write(s);
+              if (!o->gen.head_out.empty()) {
+                io::write_mesh(head, o->gen.head_out);
+                say("wrote " + o->gen.head_out);
+              }
+              return 0;
+            };
+          }};
+}
+
+Command make_demo_command() {
+  struct Opts {
+    GenerateFlags gen;
+    std::string out_dir = "demo_out";
+    std::size_t tube_strands = 400;
+  };
+  auto o = std::make_shared<Opts>();
+  return {"demo", "Generate a hairstyle and write it in every format into demo_out/",
+          [o](CLI::App& app) {
+            app.add_option("-o,--output", o->out_dir, "Output folder")->capture_default_str();
+            app.add_option("--tube-strands", o->tube_strands,
+                           "Strands turned into the tube mesh preview")
+                ->capture_default_str();
+            o->gen.style = "wavy";
+            o->gen.add(app);
+            return [o] {
+              namespace fs = std::filesystem;
+              fs::create_directories(o->out_dir);
+              const fs::path dir = o->out_dir;
+              Timer t;
+              TriMesh head;
+              Strands s = generate(o->gen, head);
+              std::printf("generated %zu strands x %zu points (%s) in %.2f s\n", s.num_strands(),
+                          o->gen.hair.points_per_strand, o->gen.style.c_str(), t.seconds());
+              for (io::StrandFormat f : io::all_strand_formats()) {
+                fs::path p = dir / ("hair." + std::string(io::strand_format_name(f)));
+                io::write_strands(s, p, f);
+                std::printf("  %-22s %8.1f KiB\n", p.filename().c_str(),
+                            fs::file_size(p) / 1024.0);
+              }
+              io::write_mesh(head, dir / "head.obj");
+              io::write_mesh(head, dir / "head.ply");
+              std::printf("  %-22s %zu vertices, %zu faces\n", "head.obj / head.ply",
+                          head.num_vertices(), head.num_faces());
+              SubsampleOptions sub;
+              sub.count = std::min(o->tube_strands, s.num_strands());
+              Strands few = subsample(s, sub);
+              TriMesh tubes = tubify(few, {.radius = 0.05f});
+              io::write_mesh(tubes, dir / "tubes.stl");
+              std::printf("  %-22s %zu strands as tubes, %zu faces\n", "tubes.stl",
+                          few.num_strands(), tubes.num_faces());
+              StrandStats stats = compute_strand_stats(s);
+              std::string table = format_strand_stats(stats, s.unit);
+              std::ofstream(dir / "stats.txt") << table;
+              nlohmann::json j;
+              for (const auto& [name, value] : strand_stats_fields(stats)) j[name] = value;
+              std::ofstream(dir / "stats.json") << j.dump(2) << "\n";
+              std::printf("%s", table.c_str());
+              std::printf("wrote %s/ in %.2f s\n", o->out_dir.c_str(), t.seconds());
+              return 0;
+            };
+          }};
+}
+
+}  // namespace hairfab::cli

@@ -1,0 +1,33 @@
+// Strands as a NumPy array file (.npy, format versions 1.0, 2.0 and 3.0 of
+// numpy.lib.format): magic "\x93NUMPY", major and minor version bytes, a
+// little-endian header length (uint16 for 1.x, uint32 for 2.x/3.x), a Python
+// dict literal {'descr': ..., 'fortran_order': ..., 'shape': (...)} padded
+// with spaces and ended by '\n', then the raw array.
+//
+// The array has shape (#S, #P, 3): #S strands of #P points each (all strands
+// the same length), x y z innermost. No unit is stored (unit = kUnknown) and
+// no attributes.
+#pragma once
+
+#include <span>
+#include <string>
+
+#include "hairfab/core/strands.h"
+
+namespace hairfab::io {
+
+// Parses a .npy holding a C-order '<f4' (or '<f8', converted to float) array
+// of shape (#S, #P, 3) into #S strands of #P points. `source` names the file
+// in errors. Throws IoError (source, byte offset, what was expected) on an
+// empty input, a bad magic or version, a malformed header dict, another
+// dtype, fortran_order True, another shape (#P = 0 with #S > 0 included),
+// truncated data, NaN/Inf points (naming strand and point) and trailing bytes.
+Strands parse_npy_strands(std::span<const char> bytes, const std::string& source);
+
+// The exact bytes of a version-1.0 .npy with a '<f4' C-order array of shape
+// (#S, #P, 3), header padded to 64 bytes as numpy does. No strands give shape
+// (0, 0, 3). Attributes and unit are dropped. Throws InvalidData naming the
+// first strand whose point count differs from strand 0's.
+std::string serialize_npy_strands(const Strands& strands);
+
+}  // namespace hairfab::io

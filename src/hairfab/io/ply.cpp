@@ -1,0 +1,696 @@
+#include "hairfab/io/ply.h"
+
+#include <algorithm>
+#include <charconv>
+#include <utility>
+
+#include "hairfab/io/byte_reader.h"
+
+namespace hairfab::io {
+namespace {
+
+constexpr std::uint64_t kMaxU64 = std::numeric_limits<std::uint64_t>::max();
+
+std::string show(std::string_view s) {
+  return "'" + std::string(s.substr(0, 60)) + (s.size() > 60 ? "...'" : "'");
+}
+
+// Largest value a list length of this (integer) type can hold.
+std::uint64_t max_count(PlyType t) {
+  return visit_ply_type(t, [](auto tag) -> std::uint64_t {
+    using T = decltype(tag);
+    if constexpr (std::is_integral_v<T>) return static_cast<std::uint64_t>(std::numeric_limits<T>::max());
+    else return 0;
+  });
+}
+
+void reverse_each(unsigned char* p, std::size_t count, std::size_t size) {
+  if (size == 1) return;
+  for (std::size_t i = 0; i < count; ++i) std::reverse(p + i * size, p + (i + 1) * size);
+}
+
+// Bytes of one row that do not depend on list lengths: scalars plus list counts.
+std::size_t fixed_row_size(const PlyElement& e) {
+  std::size_t n = 0;
+  for (const PlyProperty& p : e.properties)
+    n += p.is_list ? ply_type_size(p.count_type) : ply_type_size(p.type);
+  return n;
+}
+
+bool has_lists(const PlyElement& e) {
+  for (const PlyProperty& p : e.properties)
+    if (p.is_list) return true;
+  return false;
+}
+
+// Text after the keyword of a comment/obj_info line.
+std::string rest_of_line(std::string_view line, std::string_view keyword) {
+  std::size_t i = line.find(keyword);
+  i = (i == std::string_view::npos) ? line.size() : i + keyword.size();
+  if (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
+  return std::string(line.substr(std::min(i, line.size())));
+}
+
+struct Header {
+  PlyFile ply;
+  std::size_t data_offset = 0;
+};
+
+// Parses the header with `lines` (left positioned on the first data line).
+Header parse_header(LineReader& lines, std::span<const char> bytes) {
+  Header h;
+  PlyFile& ply = h.ply;
+  std::string_view line;
+  if (!lines.next(line) || line != "ply")
+    throw IoError(lines.source(), "not a PLY file: the first line must be 'ply'", {.byte_offset = std::nullopt, .line = 1});
+  bool have_format = false;
+  for (;;) {
+    if (!lines.next(line)) lines.fail("header has no 'end_header' line");
+    std::vector<std::string_view> tok = split_tokens(line);
+    if (tok.empty()) continue;
+    const std::string_view kw = tok[0];
+    if (kw == "end_header") {
+      if (!have_format) lines.fail("header has no 'format' line");
+      break;
+    } else if (kw == "format") {
+      if (have_format) lines.fail("second 'format' line");
+      if (tok.size() != 3) lines.fail("expected 'format <ascii|binary_little_endian|binary_big_endian> 1.0'");
+      if (tok[1] == "ascii") ply.format = PlyFormat::kAscii;
+      else if (tok[1] == "binary_little_endian") ply.format = PlyFormat::kBinaryLittleEndian;
+      else if (tok[1] == "binary_big_endian") ply.format = PlyFormat::kBinaryBigEndian;
+      else lines.fail("unknown PLY format " + show(tok[1]));
+      if (tok[2] != "1.0" && tok[2] != "1") lines.fail("unsupported PLY version " + show(tok[2]));
+      have_format = true;
+    } else if (kw == "comment") {
+      ply.comments.push_back(rest_of_line(line, "comment"));
+    } else if (kw == "obj_info") {
+      ply.obj_info.push_back(rest_of_line(line, "obj_info"));
+    } else if (kw == "element") {
+      if (!have_format) lines.fail("'element' before the 'format' line");
+      if (tok.size() != 3) lines.fail("expected 'element <name> <count>'");
+      std::uint64_t count = 0;
+      auto [ptr, ec] = std::from_chars(tok[2].data(), tok[2].data() + tok[2].size(), count);
+      if (ec != std::errc() || ptr != tok[2].data() + tok[2].size())
+        lines.fail("element " + show(tok[1]) + ": expected a non-negative row count, got " +
+                   show(tok[2]));
+      PlyElement e;
+      e.name = std::string(tok[1]);
+      e.count = count;
+      ply.elements.push_back(std::move(e));
+    } else if (kw == "property") {
+      if (ply.elements.empty()) lines.fail("'property' before any 'element'");
+      PlyProperty p;
+      if (tok.size() >= 2 && tok[1] == "list") {
+        if (tok.size() != 5) lines.fail("expected 'property list <count type> <item type> <name>'");
+        auto ct = parse_ply_type(tok[2]);
+        auto vt = parse_ply_type(tok[3]);
+        if (!ct) lines.fail("unknown list count type " + show(tok[2]));
+        if (!vt) lines.fail("unknown list item type " + show(tok[3]));
+        if (!ply_type_is_integer(*ct)) lines.fail("list count type " + show(tok[2]) + " is not an integer type");
+        p.is_list = true;
+        p.count_type = *ct;
+        p.type = *vt;
+        p.name = std::string(tok[4]);
+        p.list_offsets.clear();
+      } else {
+        if (tok.size() != 3) lines.fail("expected 'property <type> <name>'");
+        auto t = parse_ply_type(tok[1]);
+        if (!t) lines.fail("unknown property type " + show(tok[1]));
+        p.type = *t;
+        p.name = std::string(tok[2]);
+      }
+      ply.elements.back().properties.push_back(std::move(p));
+    } else {
+      lines.fail("unknown header keyword " + show(kw));
+    }
+  }
+  h.data_offset = std::min(lines.offset(), bytes.size());
+  return h;
+}
+
+// Strided copy of one fixed-size field out of `count` rows of `row` bytes.
+template <std::size_t S>
+void gather(unsigned char* dst, const char* src, std::size_t count, std::size_t row) {
+  for (std::size_t r = 0; r < count; ++r) std::memcpy(dst + r * S, src + r * row, S);
+}
+
+void gather_field(unsigned char* dst, const char* src, std::size_t count, std::size_t row,
+                  std::size_t size) {
+  switch (size) {
+    case 1: gather<1>(dst, src, count, row); break;
+    case 2: gather<2>(dst, src, count, row); break;
+    case 4: gather<4>(dst, src, count, row); break;
+    default: gather<8>(dst, src, count, row); break;
+  }
+}
+
+void read_binary(PlyFile& ply, std::span<const char> bytes, std::size_t data_offset,
+                 const std::string& source) {
+  const bool swap = ply.format == PlyFormat::kBinaryBigEndian;
+  ByteReader in(bytes, source);
+  in.seek(data_offset, "PLY data");
+
+  // Every row needs at least its fixed part: check all counts before allocating.
+  std::size_t budget = in.remaining();
+  for (const PlyElement& e : ply.elements) {
+    std::size_t row = fixed_row_size(e);
+    if (row && e.count > budget / row)
+      in.fail("element '" + e.name + "' declares " + std::to_string(e.count) +
+              " rows of at least " + std::to_string(row) + " bytes, but only " +
+              std::to_string(in.remaining()) + " bytes of data follow the header");
+    budget -= row * static_cast<std::size_t>(e.count);
+  }
+
+  for (PlyElement& e : ply.elements) {
+    e.data_offset = in.offset();
+    const std::size_t count = static_cast<std::size_t>(e.count);
+    const std::size_t row = fixed_row_size(e);
+    if (e.properties.empty()) continue;  // rows of zero bytes
+    const std::string what = "element '" + e.name + "'";
+    if (!has_lists(e)) {
+      in.require_elements(count, row, what);
+      const char* block = in.read_bytes(count * row, what).data();
+      std::size_t field = 0;
+      for (PlyProperty& p : e.properties) {
+        const std::size_t size = ply_type_size(p.type);
+        p.values.resize(count * size);
+        gather_field(p.values.data(), block + field, count, row, size);
+        if (swap) reverse_each(p.values.data(), count, size);
+        field += size;
+      }
+      continue;
+    }
+    std::size_t num_lists = 0;
+    for (const PlyProperty& p : e.properties) num_lists += p.is_list;
+    for (PlyProperty& p : e.properties) {
+      if (p.is_list) {
+        p.list_offsets.clear();
+        p.list_offsets.reserve(count + 1);
+        p.list_offsets.push_back(0);
+        // Triangles are the common case: guess three items per row, never
+        // more than the input could hold.
+        p.values.reserve(std::min(count * 3 * ply_type_size(p.type), in.remaining() / num_lists));
+      } else {
+        p.values.resize(count * ply_type_size(p.type));
+      }
+    }
+    for (std::size_t r = 0; r < count; ++r) {
+      for (PlyProperty& p : e.properties) {
+        const std::size_t size = ply_type_size(p.type);
+        if (!p.is_list) {
+          std::memcpy(p.values.data() + r * size, in.read_bytes(size, what).data(), size);
+          continue;
+        }
+        const std::size_t count_offset = in.offset();
+        const std::size_t csize = ply_type_size(p.count_type);
+        unsigned char raw[8] = {};
+        std::memcpy(raw, in.read_bytes(csize, what).data(), csize);
+        if (swap) std::reverse(raw, raw + csize);
+        bool negative = false;
+        std::uint64_t n = visit_ply_type(p.count_type, [&](auto tag) -> std::uint64_t {
+          using T = decltype(tag);
+          T v;
+          std::memcpy(&v, raw, sizeof(T));
+          if constexpr (std::is_signed_v<T> && std::is_integral_v<T>) {
+            if (v < 0) negative = true;
+            return negative ? 0 : static_cast<std::uint64_t>(v);
+          } else if constexpr (std::is_integral_v<T>) {
+            return static_cast<std::uint64_t>(v);
+          } else {
+            return 0;
+          }
+        });
+        if (negative)
+          throw IoError(source, what + " row " + std::to_string(r) + ": list '" + p.name +
+                                    "' has a negative length",
+                        {.byte_offset = count_offset, .line = std::nullopt});
+        if (n > in.remaining() / size)
+          throw IoError(source, what + " row " + std::to_string(r) + ": list '" + p.name +
+                                    "' of " + std::to_string(n) + " items needs " +
+                                    std::to_string(n * size) + " bytes but only " +
+                                    std::to_string(in.remaining()) + " remain",
+                        {.byte_offset = count_offset, .line = std::nullopt});
+        auto items = in.read_bytes(n * size, what);
+        p.values.insert(p.values.end(), items.begin(), items.end());
+        p.list_offsets.push_back(p.list_offsets.back() + n);
+      }
+    }
+    if (swap)
+      for (PlyProperty& p : e.properties)
+        reverse_each(p.values.data(), p.num_values(), ply_type_size(p.type));
+  }
+}
+
+// Next space/tab separated token of a line.
+struct Tokens {
+  std::string_view line;
+  std::size_t pos = 0;
+  bool next(std::string_view& tok) {
+    while (pos < line.size() && (line[pos] == ' ' || line[pos] == '\t')) ++pos;
+    if (pos == line.size()) return false;
+    std::size_t start = pos;
+    while (pos < line.size() && line[pos] != ' ' && line[pos] != '\t') ++pos;
+    tok = line.substr(start, pos - start);
+    return true;
+  }
+};
+
+template <typename T>
+void store(std::vector<unsigned char>& out, std::size_t index, T v) {
+  std::memcpy(out.data() + index * sizeof(T), &v, sizeof(T));
+}
+
+// Parses one ascii value of `type` and stores it as value `index` of `out`
+// (which must be large enough). Returns false when the token is malformed.
+bool parse_ascii_value(PlyType type, std::string_view tok, std::vector<unsigned char>& out,
+                       std::size_t index) {
+  const char* b = tok.data();
+  const char* e = tok.data() + tok.size();
+  return visit_ply_type(type, [&](auto tag) -> bool {
+    using T = decltype(tag);
+    if constexpr (std::is_integral_v<T>) {
+      using Wide = std::conditional_t<std::is_signed_v<T>, long long, unsigned long long>;
+      Wide w = 0;
+      auto [ptr, ec] = std::from_chars(b, e, w);
+      if (ec != std::errc() || ptr != e) return false;
+      if (w < static_cast<Wide>(std::numeric_limits<T>::min()) ||
+          w > static_cast<Wide>(std::numeric_limits<T>::max()))
+        return false;
+      store(out, index, static_cast<T>(w));
+      return true;
+    } else {
+      T v = 0;
+      auto [ptr, ec] = std::from_chars(b, e, v);
+      if (ec == std::errc::result_out_of_range && ptr == e) {
+        // Below the smallest subnormal or beyond the largest float: take the
+        // nearest representable value (0 or inf), as strtof would.
+        double d = 0;
+        auto [p2, ec2] = std::from_chars(b, e, d);
+        if (ec2 != std::errc() || p2 != e) return false;
+        v = ply_convert<T>(d);
+      } else if (ec != std::errc() || ptr != e) {
+        return false;
+      }
+      store(out, index, v);
+      return true;
+    }
+  });
+}
+
+void read_ascii(PlyFile& ply, LineReader& lines, std::span<const char> bytes,
+                std::size_t data_offset) {
+  // Each row is one line of at least one token (of >= 1 character plus a
+  // separator) per property: check every count before allocating.
+  std::string_view rest(bytes.data() + data_offset, bytes.size() - data_offset);
+  std::uint64_t lines_left = static_cast<std::uint64_t>(std::count(rest.begin(), rest.end(), '\n'));
+  if (!rest.empty() && rest.back() != '\n') ++lines_left;
+  std::uint64_t rows = 0;
+  std::size_t budget = rest.size() + 1;  // the last line may lack its newline
+  for (const PlyElement& e : ply.elements) {
+    std::size_t row = std::max<std::size_t>(1, 2 * e.properties.size());
+    if (e.count > lines_left - std::min(rows, lines_left) || e.count > budget / row)
+      throw IoError(lines.source(),
+                    "element '" + e.name + "' declares " + std::to_string(e.count) +
+                        " rows but only " + std::to_string(lines_left) + " lines (" +
+                        std::to_string(rest.size()) + " bytes) follow the header",
+                    {.byte_offset = std::nullopt, .line = lines.line_number()});
+    rows += e.count;
+    budget -= row * static_cast<std::size_t>(e.count);
+  }
+
+  for (PlyElement& e : ply.elements) {
+    e.first_line = lines.line_number() + 1;
+    const std::size_t count = static_cast<std::size_t>(e.count);
+    for (PlyProperty& p : e.properties) {
+      if (p.is_list) {
+        p.list_offsets.assign(1, 0);
+        p.list_offsets.reserve(count + 1);
+      } else {
+        p.values.resize(count * ply_type_size(p.type));
+      }
+    }
+    std::string_view line, tok;
+    for (std::size_t r = 0; r < count; ++r) {
+      if (!lines.next(line))
+        lines.fail("element '" + e.name + "': expected " + std::to_string(count) +
+                   " rows, the file ends after " + std::to_string(r));
+      Tokens t{line};
+      for (PlyProperty& p : e.properties) {
+        auto bad = [&](const std::string& expected) {
+          lines.fail("element '" + e.name + "' row " + std::to_string(r) + ": expected " +
+                     expected + " for property '" + p.name + "', got " +
+                     (tok.empty() ? std::string("end of line") : show(tok)));
+        };
+        tok = {};
+        if (!p.is_list) {
+          if (!t.next(tok) || !parse_ascii_value(p.type, tok, p.values, r))
+            bad(std::string("a ") + std::string(ply_type_name(p.type)));
+          continue;
+        }
+        unsigned long long n = 0;
+        if (!t.next(tok)) bad("a list length");
+        auto [ptr, ec] = std::from_chars(tok.data(), tok.data() + tok.size(), n);
+        if (ec != std::errc() || ptr != tok.data() + tok.size() || n > max_count(p.count_type))
+          bad("a list length of type " + std::string(ply_type_name(p.count_type)));
+        // n items need at least 2n - 1 more characters on this line.
+        if (n > (line.size() - t.pos + 1) / 2)
+          lines.fail("element '" + e.name + "' row " + std::to_string(r) + ": list '" + p.name +
+                     "' of " + std::to_string(n) + " items does not fit on the line");
+        const std::size_t first = p.num_values();
+        p.values.resize((first + n) * ply_type_size(p.type));
+        for (std::size_t k = 0; k < n; ++k) {
+          tok = {};
+          if (!t.next(tok) || !parse_ascii_value(p.type, tok, p.values, first + k))
+            bad(std::string("list item ") + std::to_string(k) + " (a " +
+                std::string(ply_type_name(p.type)) + ")");
+        }
+        p.list_offsets.push_back(p.list_offsets.back() + n);
+      }
+      if (t.next(tok))
+        lines.fail("element '" + e.name + "' row " + std::to_string(r) +
+                   ": unexpected extra value " + show(tok) + " (the header declares " +
+                   std::to_string(e.properties.size()) + " properties)");
+    }
+  }
+}
+
+// Shortest decimal that reads back to the same value.
+template <typename T>
+void append_number(std::string& out, T v) {
+  char buf[64];
+  std::to_chars_result r;
+  if constexpr (sizeof(T) == 1 && std::is_integral_v<T>) r = std::to_chars(buf, buf + sizeof buf, int(v));
+  else r = std::to_chars(buf, buf + sizeof buf, v);
+  out.append(buf, r.ptr);
+}
+
+bool is_token(std::string_view s) {
+  if (s.empty()) return false;
+  for (char c : s)
+    if (c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\0') return false;
+  return true;
+}
+
+void check_writable(const PlyFile& ply) {
+  for (const std::string& c : ply.comments)
+    if (c.find_first_of("\r\n") != std::string::npos)
+      throw InvalidData("PLY: a comment contains a line break");
+  for (const std::string& c : ply.obj_info)
+    if (c.find_first_of("\r\n") != std::string::npos)
+      throw InvalidData("PLY: an obj_info line contains a line break");
+  for (const PlyElement& e : ply.elements) {
+    if (!is_token(e.name)) throw InvalidData("PLY: element name " + show(e.name) + " is not a single word");
+    for (const PlyProperty& p : e.properties) {
+      const std::string where = "PLY element '" + e.name + "' property " + show(p.name);
+      if (!is_token(p.name)) throw InvalidData(where + ": the name is not a single word");
+      if (p.values.size() % ply_type_size(p.type))
+        throw InvalidData(where + ": value bytes are not a multiple of the type size");
+      if (!p.is_list) {
+        if (p.num_values() != e.count)
+          throw InvalidData(where + " has " + std::to_string(p.num_values()) + " values for " +
+                            std::to_string(e.count) + " rows");
+        continue;
+      }
+      if (!ply_type_is_integer(p.count_type)) throw InvalidData(where + ": list count type is not an integer");
+      if (p.list_offsets.size() != e.count + 1 || p.list_offsets.front() != 0 ||
+          p.list_offsets.back() != p.num_values())
+        throw InvalidData(where + ": list offsets do not match the rows and items");
+      const std::uint64_t cap = max_count(p.count_type);
+      for (std::size_t r = 0; r < e.count; ++r) {
+        if (p.list_offsets[r + 1] < p.list_offsets[r])
+          throw InvalidData(where + ": list offsets decrease at row " + std::to_string(r));
+        if (p.list_offsets[r + 1] - p.list_offsets[r] > cap)
+          throw InvalidData(where + ": row " + std::to_string(r) + " has a list of " +
+                            std::to_string(p.list_offsets[r + 1] - p.list_offsets[r]) +
+                            " items, more than its count type " +
+                            std::string(ply_type_name(p.count_type)) + " can hold");
+      }
+    }
+  }
+}
+
+void append_count(std::string& out, PlyType type, std::uint64_t n, bool swap) {
+  visit_ply_type(type, [&](auto tag) {
+    using T = decltype(tag);
+    T v = static_cast<T>(n);
+    char raw[sizeof(T)];
+    std::memcpy(raw, &v, sizeof(T));
+    if (swap) std::reverse(raw, raw + sizeof(T));
+    out.append(raw, sizeof(T));
+  });
+}
+
+template <std::size_t S>
+void scatter(char* dst, const unsigned char* src, std::size_t count, std::size_t row) {
+  for (std::size_t r = 0; r < count; ++r) std::memcpy(dst + r * row, src + r * S, S);
+}
+
+void write_binary(const PlyFile& ply, std::string& out) {
+  const bool swap = ply.format == PlyFormat::kBinaryBigEndian;
+  std::size_t total = out.size();
+  for (const PlyElement& e : ply.elements) {
+    total += fixed_row_size(e) * static_cast<std::size_t>(e.count);
+    for (const PlyProperty& p : e.properties)
+      if (p.is_list) total += p.values.size();
+  }
+  out.reserve(total);
+  for (const PlyElement& e : ply.elements) {
+    const std::size_t count = static_cast<std::size_t>(e.count);
+    if (e.properties.empty()) continue;
+    if (!has_lists(e)) {
+      const std::size_t row = fixed_row_size(e);
+      const std::size_t base = out.size();
+      out.resize(base + row * count);
+      std::size_t field = 0;
+      for (const PlyProperty& p : e.properties) {
+        const std::size_t size = ply_type_size(p.type);
+        char* dst = out.data() + base + field;
+        const unsigned char* src = p.values.data();
+        switch (size) {
+          case 1: scatter<1>(dst, src, count, row); break;
+          case 2: scatter<2>(dst, src, count, row); break;
+          case 4: scatter<4>(dst, src, count, row); break;
+          default: scatter<8>(dst, src, count, row); break;
+        }
+        if (swap)
+          for (std::size_t r = 0; r < count; ++r) std::reverse(dst + r * row, dst + r * row + size);
+        field += size;
+      }
+      continue;
+    }
+    for (std::size_t r = 0; r < count; ++r) {
+      for (const PlyProperty& p : e.properties) {
+        const std::size_t size = ply_type_size(p.type);
+        std::size_t first = r, n = 1;
+        if (p.is_list) {
+          first = p.list_offsets[r];
+          n = p.list_offsets[r + 1] - first;
+          append_count(out, p.count_type, n, swap);
+        }
+        const std::size_t at = out.size();
+        out.append(reinterpret_cast<const char*>(p.values.data()) + first * size, n * size);
+        if (swap) reverse_each(reinterpret_cast<unsigned char*>(out.data()) + at, n, size);
+      }
+    }
+  }
+}
+
+void write_ascii(const PlyFile& ply, std::string& out) {
+  for (const PlyElement& e : ply.elements) {
+    const std::size_t count = static_cast<std::size_t>(e.count);
+    for (std::size_t r = 0; r < count; ++r) {
+      bool first_token = true;
+      for (const PlyProperty& p : e.properties) {
+        std::size_t first = r, n = 1;
+        if (p.is_list) {
+          first = p.list_offsets[r];
+          n = p.list_offsets[r + 1] - first;
+          if (!first_token) out += ' ';
+          append_number(out, static_cast<unsigned long long>(n));
+          first_token = false;
+        }
+        visit_ply_type(p.type, [&](auto tag) {
+          using T = decltype(tag);
+          for (std::size_t k = 0; k < n; ++k) {
+            T v;
+            std::memcpy(&v, p.values.data() + (first + k) * sizeof(T), sizeof(T));
+            if (!first_token) out += ' ';
+            append_number(out, v);
+            first_token = false;
+          }
+        });
+      }
+      out += '\n';
+    }
+  }
+}
+
+}  // namespace
+
+std::size_t ply_type_size(PlyType type) {
+  return visit_ply_type(type, [](auto tag) { return sizeof(tag); });
+}
+
+std::string_view ply_type_name(PlyType type) {
+  switch (type) {
+    case PlyType::kInt8: return "char";
+    case PlyType::kUint8: return "uchar";
+    case PlyType::kInt16: return "short";
+    case PlyType::kUint16: return "ushort";
+    case PlyType::kInt32: return "int";
+    case PlyType::kUint32: return "uint";
+    case PlyType::kFloat32: return "float";
+    case PlyType::kFloat64: return "double";
+  }
+  return "double";
+}
+
+std::optional<PlyType> parse_ply_type(std::string_view name) {
+  if (name == "char" || name == "int8") return PlyType::kInt8;
+  if (name == "uchar" || name == "uint8") return PlyType::kUint8;
+  if (name == "short" || name == "int16") return PlyType::kInt16;
+  if (name == "ushort" || name == "uint16") return PlyType::kUint16;
+  if (name == "int" || name == "int32") return PlyType::kInt32;
+  if (name == "uint" || name == "uint32") return PlyType::kUint32;
+  if (name == "float" || name == "float32") return PlyType::kFloat32;
+  if (name == "double" || name == "float64") return PlyType::kFloat64;
+  return std::nullopt;
+}
+
+bool ply_type_is_integer(PlyType type) {
+  return type != PlyType::kFloat32 && type != PlyType::kFloat64;
+}
+
+std::string_view ply_format_name(PlyFormat format) {
+  switch (format) {
+    case PlyFormat::kAscii: return "ascii";
+    case PlyFormat::kBinaryLittleEndian: return "binary_little_endian";
+    case PlyFormat::kBinaryBigEndian: return "binary_big_endian";
+  }
+  return "binary_little_endian";
+}
+
+const PlyProperty* PlyElement::find(std::string_view property) const {
+  for (const PlyProperty& p : properties)
+    if (p.name == property) return &p;
+  return nullptr;
+}
+PlyProperty* PlyElement::find(std::string_view property) {
+  return const_cast<PlyProperty*>(std::as_const(*this).find(property));
+}
+
+const PlyElement* PlyFile::find(std::string_view element) const {
+  for (const PlyElement& e : elements)
+    if (e.name == element) return &e;
+  return nullptr;
+}
+PlyElement* PlyFile::find(std::string_view element) {
+  return const_cast<PlyElement*>(std::as_const(*this).find(element));
+}
+
+IoError::Location PlyFile::location(const PlyElement& e, std::uint64_t row) const {
+  if (format == PlyFormat::kAscii) return {.byte_offset = std::nullopt, .line = e.first_line + row};
+  std::uint64_t offset = e.data_offset + row * fixed_row_size(e);
+  for (const PlyProperty& p : e.properties)
+    if (p.is_list && row < p.list_offsets.size())
+      offset += p.list_offsets[row] * ply_type_size(p.type);
+  return {.byte_offset = offset, .line = std::nullopt};
+}
+
+PlyFile parse_ply_header(std::span<const char> bytes, const std::string& source) {
+  LineReader lines(bytes, source);
+  return parse_header(lines, bytes).ply;
+}
+
+PlyFile parse_ply(std::span<const char> bytes, const std::string& source) {
+  LineReader lines(bytes, source);
+  Header h = parse_header(lines, bytes);
+  if (h.ply.format == PlyFormat::kAscii) read_ascii(h.ply, lines, bytes, h.data_offset);
+  else read_binary(h.ply, bytes, h.data_offset, source);
+  return std::move(h.ply);
+}
+
+const PlyProperty* find_ply_scalar(const PlyElement& element, std::string_view name,
+                                   const std::string& source) {
+  const PlyProperty* p = element.find(name);
+  if (p && p->is_list)
+    throw IoError(source, "property '" + std::string(name) + "' of element '" + element.name +
+                              "' is a list, expected a scalar");
+  return p;
+}
+
+std::vector<float> ply_color_channel(const PlyFile& ply, const PlyElement& element,
+                                     const PlyProperty& channel, const std::string& source) {
+  std::vector<float> out;
+  switch (channel.type) {
+    case PlyType::kUint8: {
+      out = channel.as<float>();
+      for (float& c : out) c /= 255.f;
+      return out;
+    }
+    case PlyType::kUint16: {
+      out = channel.as<float>();
+      for (float& c : out) c /= 65535.f;
+      return out;
+    }
+    case PlyType::kFloat32:
+    case PlyType::kFloat64: {
+      out = channel.as<float>();
+      for (std::size_t i = 0; i < out.size(); ++i)
+        if (!(out[i] >= 0.f && out[i] <= 1.f))
+          throw IoError(source,
+                        "element '" + element.name + "' row " + std::to_string(i) + ": color '" +
+                            channel.name + "' is " + std::to_string(out[i]) +
+                            ", expected a value in [0, 1] for a floating-point color",
+                        ply.location(element, i));
+      return out;
+    }
+    default:
+      throw IoError(source, "color property '" + channel.name + "' of element '" + element.name +
+                                "' has type " + std::string(ply_type_name(channel.type)) +
+                                ", expected uchar, ushort, float or double");
+  }
+}
+
+LengthUnit ply_unit(const PlyFile& ply) {
+  constexpr std::string_view kKey = "hairfab unit=";
+  for (const std::string& c : ply.comments)
+    if (c.rfind(kKey, 0) == 0)
+      if (auto u = parse_unit(std::string_view(c).substr(kKey.size()))) return *u;
+  return LengthUnit::kUnknown;
+}
+
+std::string ply_unit_comment(LengthUnit unit) {
+  if (unit == LengthUnit::kUnknown) return {};
+  return "hairfab unit=" + std::string(unit_name(unit));
+}
+
+std::string serialize_ply(const PlyFile& ply) {
+  check_writable(ply);
+  std::string out = "ply\nformat ";
+  out += ply_format_name(ply.format);
+  out += " 1.0\n";
+  for (const std::string& c : ply.comments) out += "comment " + c + "\n";
+  for (const std::string& c : ply.obj_info) out += "obj_info " + c + "\n";
+  for (const PlyElement& e : ply.elements) {
+    out += "element " + e.name + " " + std::to_string(e.count) + "\n";
+    for (const PlyProperty& p : e.properties) {
+      out += "property ";
+      if (p.is_list) {
+        out += "list ";
+        out += ply_type_name(p.count_type);
+        out += ' ';
+      }
+      out += ply_type_name(p.type);
+      out += ' ';
+      out += p.name;
+      out += '\n';
+    }
+  }
+  out += "end_header\n";
+  if (ply.format == PlyFormat::kAscii) write_ascii(ply, out);
+  else write_binary(ply, out);
+  return out;
+}
+
+}  // namespace hairfab::io

@@ -1,0 +1,621 @@
+// Procedural hairstyle generator (see the header for the model).
+//
+// Growth integrates the droop ODE d(theta)/ds = -G(s) sin(theta) for the
+// angle theta between the growth direction and gravity in closed form,
+// tan(theta'/2) = tan(theta/2) exp(-G h), so any step length is stable.
+// Style offsets use a rotation-minimizing (parallel transport) frame along
+// the centreline (Bishop, "There is more than one way to frame a curve",
+// 1975), so waves and curls do not twist with the curve's Frenet frame.
+#include "hairfab/strands/hairstyle_generator.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "hairfab/util/check.h"
+#include "hairfab/util/error.h"
+#include "hairfab/util/parallel.h"
+#include "hairfab/util/progress.h"
+#include "hairfab/util/rng.h"
+
+namespace hairfab {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr float kBendLength = 2.5f;       // cm of strand over which full gravity turns it by ~1 rad
+constexpr float kRootStiffLength = 1.0f;  // cm: the root region resists bending
+constexpr float kStyleRamp = 1.5f;        // cm over which waves, curls and frizz fade in
+constexpr float kStyleVariation = 0.2f;   // per-strand relative variation of wave/curl size
+constexpr float kClumpExponent = 0.8f;    // clump weight profile t^kClumpExponent
+constexpr float kFlowJitter = 0.35f;      // rad, spread of the combing direction
+constexpr float kMinClearance = 1e-3f;    // cm, projection target when head_margin is 0
+constexpr float kBoundTolerance = 1e-4f;  // cm, slack for skipping queries by the Lipschitz bound
+constexpr int kMaxProjections = 8;
+constexpr std::uint64_t kRootSalt = 0x726f6f74735f5f31ull;
+constexpr std::uint64_t kGuideRootSalt = 0x6775696465727431ull;
+constexpr std::uint64_t kGuideSalt = 0x6775696465733031ull;
+constexpr std::size_t kMaxCount = 2'000'000, kMaxPoints = 10'000;
+constexpr std::size_t kMaxTotalPoints = 50'000'000;
+
+const HairStyle kStyles[] = {HairStyle::kStraight, HairStyle::kWavy, HairStyle::kCurly,
+                             HairStyle::kLong, HairStyle::kShort};
+
+std::string range_text(double lo, double hi, double value) {
+  return "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
+         std::to_string(value);
+}
+
+void check_range(double value, double lo, double hi, const char* name) {
+  if (!(value >= lo && value <= hi)) throw InvalidArgument(name, range_text(lo, hi, value));
+}
+
+void check_positive(double value, double hi, const char* name) {
+  if (!(value > 0 && value <= hi))
+    throw InvalidArgument(name, "must be in (0, " + std::to_string(hi) + "], got " +
+                                    std::to_string(value));
+}
+
+Vec3f any_perpendicular(const Vec3f& t) {
+  const Vec3f axis = std::abs(t.x()) < 0.6f ? Vec3f::UnitX()
+                     : std::abs(t.y()) < 0.6f ? Vec3f::UnitY()
+                                              : Vec3f::UnitZ();
+  return (axis - axis.dot(t) * t).normalized();
+}
+
+float smoothstep(float edge, float x) {
+  if (edge <= 0) return 1.f;
+  const float t = std::clamp(x / edge, 0.f, 1.f);
+  return t * t * (3.f - 2.f * t);
+}
+
+// Keeps strand points out of the head. With an exact distance the last
+// query bounds the next: sdf(q) >= sdf(p) - |q - p|, so most queries away
+// from the head are skipped.
+class Clearance {
+ public:
+  Clearance(const HeadModel& head, float margin)
+      : head_(head), exact_(head.is_exact_distance()), margin_(margin),
+        target_(std::max(margin, kMinClearance)) {}
+
+  void reset(float distance) { bound_ = distance; }
+
+  struct Result {
+    bool projected = false;
+    bool failed = false;     // still inside after projecting (broken distance field)
+    Vec3f gradient = Vec3f::Zero();
+  };
+
+  // p moved by `moved` since the last call; when it is closer to the head
+  // than `threshold`, it is projected out to the clearance target.
+  Result keep_out(Vec3f& p, float moved, float threshold) {
+    Result r;
+    if (exact_ && bound_ - moved > threshold + kBoundTolerance) {
+      bound_ -= moved;
+      return r;
+    }
+    // An exact (mesh) distance yields the gradient from the same query; an
+    // analytic one only pays for it near the head.
+    bool have_gradient = exact_;
+    float d = exact_ ? head_.signed_distance(p, r.gradient) : head_.signed_distance(p);
+    if (d >= threshold) {
+      bound_ = d;
+      return r;
+    }
+    r.projected = true;
+    for (int it = 0; it < kMaxProjections && d < target_; ++it) {
+      if (!have_gradient) head_.signed_distance(p, r.gradient);
+      p += (target_ - d) * r.gradient;
+      d = head_.signed_distance(p, r.gradient);
+      have_gradient = true;
+    }
+    r.failed = d < 0;
+    bound_ = d;
+    return r;
+  }
+
+  float margin() const { return margin_; }
+
+ private:
+  const HeadModel& head_;
+  bool exact_;
+  float margin_, target_;
+  float bound_ = 0;
+};
+
+// Rotates unit dir towards unit `down` by the exact solution of the droop
+// ODE over a step with G h = decay.
+Vec3f droop(const Vec3f& dir, const Vec3f& down, float decay) {
+  const float c = std::clamp(dir.dot(down), -1.f, 1.f);
+  Vec3f perp = dir - c * down;
+  const float len = perp.norm();  // sin(theta)
+  if (len < 1e-6f) return dir;    // along gravity (or exactly against it): no torque
+  perp /= len;
+  // tan(theta/2) from whichever half-angle formula is well conditioned.
+  const float tan_half = c >= 0 ? len / (1.f + c) : (1.f - c) / len;
+  const float t = tan_half * std::exp(-decay), t2 = t * t;
+  const float cos_next = (1.f - t2) / (1.f + t2), sin_next = 2.f * t / (1.f + t2);
+  return (cos_next * down + sin_next * perp).normalized();
+}
+
+struct GrowParams {
+  float gravity, root_tilt, margin;
+};
+
+// Grows the centreline of one strand: out.size() points from the root,
+// consecutive points `step` apart (before projections).
+void grow_centreline(const HeadModel& head, const ScalpSample& root, float length,
+                     const GrowParams& gp, Rng& rng, std::span<Vec3f> out) {
+  const std::size_t n = out.size();
+  const float step = length / static_cast<float>(n - 1);
+  Vec3f p = push_outside(head, root.position);
+  Vec3f normal = root.normal;
+  if (!(normal.norm() > 0.5f) || !normal.allFinite()) normal = head.gradient(p);
+  normal.normalize();
+  // Combing direction: the scalp tangent closest to "back and a little
+  // down", so hair leaves the forehead upwards and over the crown (the face
+  // stays free), runs back along the sides and down at the back; jittered.
+  const Vec3f flow_ref = Vec3f(0.f, -0.2f, -1.f).normalized();
+  Vec3f flow = flow_ref - flow_ref.dot(normal) * normal;
+  if (flow.norm() < 1e-3f) flow = any_perpendicular(normal);
+  flow.normalize();
+  const Vec3f side = normal.cross(flow);
+  const float beta = kFlowJitter * static_cast<float>(rng.normal());
+  const float tilt = gp.root_tilt * static_cast<float>(rng.uniform(0.8, 1.2));
+  const Vec3f comb = std::cos(beta) * flow + std::sin(beta) * side;
+  Vec3f dir = (normal + tilt * comb).normalized();
+
+  const Vec3f down(0.f, -1.f, 0.f);
+  Clearance clearance(head, gp.margin);
+  clearance.reset(head.signed_distance(p));
+  out[0] = p;
+  float s = 0;
+  for (std::size_t k = 1; k < n; ++k) {
+    s += step;
+    const float g = gp.gravity / kBendLength * (1.f - std::exp(-s / kRootStiffLength));
+    dir = droop(dir, down, g * step);
+    Vec3f q = out[k - 1] + step * dir;
+    const auto r = clearance.keep_out(q, step, gp.margin);
+    if (r.failed) {
+      q = out[k - 1];
+      clearance.reset(std::max(head.signed_distance(q), 0.f));
+    }
+    if (r.projected) {
+      // Slide along the head instead of into it.
+      const float inward = dir.dot(r.gradient);
+      if (inward < 0) dir -= inward * r.gradient;
+      dir = dir.norm() > 1e-4f ? Vec3f(dir.normalized()) : r.gradient;
+    }
+    out[k] = q;
+  }
+}
+
+// Adds waves and curls about the centreline pts (in place).
+void add_waves_and_curls(std::span<Vec3f> pts, const StyleParameters& sp, Rng& rng) {
+  const std::size_t n = pts.size();
+  const float size = 1.f + kStyleVariation * static_cast<float>(rng.uniform(-1.0, 1.0));
+  const float wave_phase = static_cast<float>(2 * kPi * rng.uniform());
+  const float curl_phase = static_cast<float>(2 * kPi * rng.uniform());
+  const float frame_angle = static_cast<float>(2 * kPi * rng.uniform());
+  const float wave = sp.wave_amplitude * size, curl = sp.curl_radius * size;
+  if (n < 2 || (wave <= 0 && curl <= 0)) return;
+  std::vector<Vec3f> offsets(n, Vec3f::Zero());
+  auto tangent = [&](std::size_t k) {
+    const std::size_t a = k == 0 ? 0 : k - 1, b = k + 1 < n ? k + 1 : n - 1;
+    Vec3f t = pts[b] - pts[a];
+    return t.norm() > 1e-9f ? Vec3f(t.normalized()) : Vec3f::Zero();
+  };
+  Vec3f t = tangent(0);
+  if (t.isZero()) t = Vec3f::UnitY();
+  Vec3f nrm = any_perpendicular(t);
+  nrm = std::cos(frame_angle) * nrm + std::sin(frame_angle) * t.cross(nrm);
+  float s = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (k > 0) {
+      s += (pts[k] - pts[k - 1]).norm();
+      const Vec3f tk = tangent(k);
+      if (!tk.isZero()) {
+        // Parallel transport by projection (adequate for smooth centrelines).
+        Vec3f m = nrm - nrm.dot(tk) * tk;
+        if (m.norm() > 1e-6f) nrm = m.normalized();
+        else nrm = any_perpendicular(tk);
+        t = tk;
+      }
+    }
+    const Vec3f bin = t.cross(nrm);
+    const float ramp = smoothstep(kStyleRamp, s);
+    Vec3f off = Vec3f::Zero();
+    if (wave > 0)
+      off += wave * std::sin(static_cast<float>(2 * kPi) * s / sp.wave_length + wave_phase) * nrm;
+    if (curl > 0) {
+      const float a = static_cast<float>(2 * kPi) * sp.curl_frequency * s / 10.f + curl_phase;
+      off += curl * (std::cos(a) * nrm + std::sin(a) * bin);
+    }
+    offsets[k] = ramp * off;
+  }
+  for (std::size_t k = 0; k < n; ++k) pts[k] += offsets[k];
+}
+
+// Final pass: every point after the root at least margin/2 from the head
+// (projected to the margin when closer); falls back to repeating the
+// previous point if a projection fails.
+void resolve_collisions(const HeadModel& head, float margin, std::span<Vec3f> pts) {
+  Clearance clearance(head, margin);
+  pts[0] = push_outside(head, pts[0]);
+  clearance.reset(head.signed_distance(pts[0]));
+  for (std::size_t k = 1; k < pts.size(); ++k) {
+    const float moved = (pts[k] - pts[k - 1]).norm();
+    const auto r = clearance.keep_out(pts[k], moved, 0.5f * margin);
+    if (r.failed) {
+      pts[k] = pts[k - 1];
+      clearance.reset(std::max(head.signed_distance(pts[k]), 0.f));
+    }
+  }
+}
+
+// Nearest guide root by a uniform grid with expanding ring search.
+class GuideIndex {
+ public:
+  explicit GuideIndex(std::span<const ScalpSample> guides) : guides_(guides) {
+    Vec3f hi = Vec3f::Constant(-std::numeric_limits<float>::max());
+    lo_ = -hi;
+    for (const auto& g : guides) {
+      lo_ = lo_.cwiseMin(g.position);
+      hi = hi.cwiseMax(g.position);
+    }
+    const Vec3f extent = (hi - lo_).cwiseMax(Vec3f::Constant(1e-6f));
+    // About two guides per cell of the box volume; roots lie on a surface,
+    // so occupied cells hold a few.
+    cell_ = std::cbrt(extent.prod() / (2.f * static_cast<float>(guides.size())));
+    cell_ = std::max(cell_, extent.maxCoeff() / 256.f);
+    for (int a = 0; a < 3; ++a)
+      dims_[a] = std::max(1, static_cast<int>(std::ceil(extent[a] / cell_)));
+    std::vector<std::uint32_t> count(static_cast<std::size_t>(dims_[0]) * dims_[1] * dims_[2] + 1, 0);
+    for (const auto& g : guides) ++count[cell_index(cell_of(g.position)) + 1];
+    for (std::size_t c = 1; c < count.size(); ++c) count[c] += count[c - 1];
+    start_ = count;
+    items_.resize(guides.size());
+    for (std::uint32_t i = 0; i < guides.size(); ++i)
+      items_[count[cell_index(cell_of(guides[i].position))]++] = i;
+  }
+
+  std::uint32_t nearest(const Vec3f& p) const {
+    const std::array<int, 3> c = cell_of(p);
+    float best = std::numeric_limits<float>::infinity();
+    std::uint32_t best_index = 0;
+    const int max_ring = std::max({dims_[0], dims_[1], dims_[2]});
+    for (int r = 0; r <= max_ring; ++r) {
+      for (int x = c[0] - r; x <= c[0] + r; ++x)
+        for (int y = c[1] - r; y <= c[1] + r; ++y)
+          for (int z = c[2] - r; z <= c[2] + r; ++z) {
+            if (std::max({std::abs(x - c[0]), std::abs(y - c[1]), std::abs(z - c[2])}) != r)
+              continue;  // only the shell of ring r
+            if (x < 0 || y < 0 || z < 0 || x >= dims_[0] || y >= dims_[1] || z >= dims_[2])
+              continue;
+            const std::size_t cell = cell_index({x, y, z});
+            for (std::uint32_t k = start_[cell]; k < start_[cell + 1]; ++k) {
+              const std::uint32_t i = items_[k];
+              const float d = (guides_[i].position - p).squaredNorm();
+              if (d < best || (d == best && i < best_index)) {
+                best = d;
+                best_index = i;
+              }
+            }
+          }
+      // Cells of later rings are at least r cells away.
+      const float reach = static_cast<float>(r) * cell_;
+      if (best <= reach * reach) break;
+    }
+    return best_index;
+  }
+
+ private:
+  std::array<int, 3> cell_of(const Vec3f& p) const {
+    std::array<int, 3> c;
+    for (int a = 0; a < 3; ++a)
+      c[a] = std::clamp(static_cast<int>(std::floor((p[a] - lo_[a]) / cell_)), 0, dims_[a] - 1);
+    return c;
+  }
+  std::size_t cell_index(const std::array<int, 3>& c) const {
+    return (static_cast<std::size_t>(c[2]) * dims_[1] + c[1]) * dims_[0] + c[0];
+  }
+
+  std::span<const ScalpSample> guides_;
+  Vec3f lo_;
+  float cell_ = 1.f;
+  int dims_[3] = {1, 1, 1};
+  std::vector<std::uint32_t> start_, items_;
+};
+
+TriMesh to_centimetres(const TriMesh& mesh) {
+  TriMesh m;
+  const float scale = mesh.unit == LengthUnit::kUnknown
+                          ? 1.f
+                          : static_cast<float>(unit_scale(mesh.unit, LengthUnit::kCentimeter));
+  m.positions.reserve(mesh.positions.size());
+  for (const Vec3f& p : mesh.positions) m.positions.push_back(scale * p);
+  m.faces = mesh.faces;
+  m.unit = LengthUnit::kCentimeter;
+  return m;
+}
+
+}  // namespace
+
+// --- styles and options ---------------------------------------------------------
+
+std::string_view hair_style_name(HairStyle style) {
+  switch (style) {
+    case HairStyle::kStraight: return "straight";
+    case HairStyle::kWavy: return "wavy";
+    case HairStyle::kCurly: return "curly";
+    case HairStyle::kLong: return "long";
+    case HairStyle::kShort: return "short";
+  }
+  return "straight";
+}
+
+std::optional<HairStyle> parse_hair_style(std::string_view name) {
+  for (HairStyle s : kStyles)
+    if (hair_style_name(s) == name) return s;
+  return std::nullopt;
+}
+
+std::span<const HairStyle> all_hair_styles() { return kStyles; }
+
+StyleParameters style_preset(HairStyle style) {
+  StyleParameters p;  // straight
+  switch (style) {
+    case HairStyle::kStraight: break;
+    case HairStyle::kWavy:
+      p.length = 28.f;
+      p.wave_amplitude = 0.8f;
+      p.wave_length = 6.f;
+      p.frizz = 0.03f;
+      p.clumping = 0.4f;
+      break;
+    case HairStyle::kCurly:
+      p.length = 20.f;
+      p.gravity = 0.7f;
+      p.curl_radius = 0.7f;
+      p.curl_frequency = 3.f;
+      p.frizz = 0.04f;
+      p.clumping = 0.6f;
+      break;
+    case HairStyle::kLong:
+      p.length = 45.f;
+      p.gravity = 1.f;
+      p.wave_amplitude = 0.15f;
+      p.wave_length = 10.f;
+      break;
+    case HairStyle::kShort:
+      p.length = 5.f;
+      p.gravity = 0.4f;
+      p.frizz = 0.01f;
+      p.clumping = 0.1f;
+      break;
+  }
+  return p;
+}
+
+StyleParameters HairstyleOptions::style_parameters() const {
+  StyleParameters p = style_preset(style);
+  if (length) p.length = *length;
+  if (gravity) p.gravity = *gravity;
+  if (wave_amplitude) p.wave_amplitude = *wave_amplitude;
+  if (wave_length) p.wave_length = *wave_length;
+  if (curl_radius) p.curl_radius = *curl_radius;
+  if (curl_frequency) p.curl_frequency = *curl_frequency;
+  if (frizz) p.frizz = *frizz;
+  if (clumping) p.clumping = *clumping;
+  return p;
+}
+
+void HairstyleOptions::validate() const {
+  if (count < 1 || count > kMaxCount)
+    throw InvalidArgument("count", range_text(1, double(kMaxCount), double(count)));
+  if (points_per_strand < 2 || points_per_strand > kMaxPoints)
+    throw InvalidArgument("points_per_strand",
+                          range_text(2, double(kMaxPoints), double(points_per_strand)));
+  if (count * points_per_strand > kMaxTotalPoints)
+    throw InvalidArgument("count", "count * points_per_strand must be at most " +
+                                       std::to_string(kMaxTotalPoints) + ", got " +
+                                       std::to_string(count * points_per_strand));
+  const StyleParameters p = style_parameters();
+  check_positive(p.length, 1000, "length");
+  check_range(p.gravity, 0, 1, "gravity");
+  check_range(p.wave_amplitude, 0, 20, "wave_amplitude");
+  check_range(p.wave_length, 0.1, 1000, "wave_length");
+  check_range(p.curl_radius, 0, 10, "curl_radius");
+  check_range(p.curl_frequency, 0, 100, "curl_frequency");
+  check_range(p.frizz, 0, 5, "frizz");
+  check_range(p.clumping, 0, 1, "clumping");
+  check_range(length_variation, 0, 0.95, "length_variation");
+  if (num_clumps < 1 || num_clumps > 100'000)
+    throw InvalidArgument("num_clumps", range_text(1, 100'000, double(num_clumps)));
+  check_range(head_margin, 0, 5, "head_margin");
+  check_range(root_tilt, 0, 10, "root_tilt");
+  check_positive(thickness, 1, "thickness");
+  if (color)
+    for (int c = 0; c < 3; ++c) check_range((*color)[c], 0, 1, "color");
+  check_range(color_variation, 0, 1, "color_variation");
+}
+
+// --- MeshHead -------------------------------------------------------------------
+
+void MeshHeadOptions::validate() const {
+  check_range(scalp_min_height, 0, 1, "scalp_min_height");
+  check_range(face_front, -1, 1, "face_front");
+  check_range(forehead_height, 0, 1, "forehead_height");
+  check_range(min_normal_y, -1, 1, "min_normal_y");
+}
+
+MeshHead::MeshHead(const TriMesh& mesh, const MeshHeadOptions& options)
+    : mesh_(to_centimetres(mesh)), distance_(mesh_) {
+  options.validate();
+  mesh_.compute_vertex_normals();
+  const auto [lo, hi] = mesh_.bounds();
+  const float height = std::max(hi.y() - lo.y(), 1e-20f);
+  const float half_depth = std::max(0.5f * (hi.z() - lo.z()), 1e-20f);
+  const float centre_z = 0.5f * (lo.z() + hi.z());
+  scalp_face_.assign(mesh_.num_faces(), 0);
+  std::vector<std::uint32_t> scalp;
+  for (std::size_t f = 0; f < mesh_.num_faces(); ++f) {
+    const Face& t = mesh_.faces[f];
+    const Vec3f c = (mesh_.positions[t[0]] + mesh_.positions[t[1]] + mesh_.positions[t[2]]) / 3.f;
+    const Vec3f n = mesh_.face_normal(f);
+    if (!(n.norm() > 0)) continue;
+    const float y = (c.y() - lo.y()) / height, z = (c.z() - centre_z) / half_depth;
+    const bool face_region = z > options.face_front && y < options.forehead_height;
+    if (y >= options.scalp_min_height && n.normalized().y() >= options.min_normal_y &&
+        !face_region) {
+      scalp_face_[f] = 1;
+      scalp.push_back(static_cast<std::uint32_t>(f));
+    }
+  }
+  sampler_ = TriangleAreaSampler(mesh_.positions, mesh_.faces, scalp);
+  if (sampler_.empty())
+    throw InvalidArgument("scalp_min_height",
+                          "no face of the head mesh is scalp under the heuristic (is +y up?)");
+  uv_centre_ = Vec3f(0.5f * (lo.x() + hi.x()), lo.y() + options.scalp_min_height * height, centre_z);
+  uv_half_extent_ = Vec3f(std::max(0.5f * (hi.x() - lo.x()), 1e-20f),
+                          std::max((1.f - options.scalp_min_height) * height, 1e-20f), half_depth);
+}
+
+float MeshHead::signed_distance(const Vec3f& p) const { return distance_.signed_distance(p); }
+
+float MeshHead::signed_distance(const Vec3f& p, Vec3f& gradient_out) const {
+  // As MeshDistance::signed_distance, from the same closest-point query.
+  const MeshDistance::Closest c = distance_.closest(p);
+  const Vec3f v = p - c.point;
+  const float sign = v.dot(c.normal) < 0 ? -1.f : 1.f;
+  gradient_out = c.distance > 1e-6f ? Vec3f(sign * v / c.distance) : c.normal;
+  if (!gradient_out.allFinite() || gradient_out.isZero()) gradient_out = Vec3f::UnitY();
+  return sign * c.distance;
+}
+
+Vec3f MeshHead::gradient(const Vec3f& p) const {
+  Vec3f g;
+  signed_distance(p, g);
+  return g;
+}
+
+bool MeshHead::in_scalp(const Vec3f& p) const {
+  const MeshDistance::Closest c = distance_.closest(p);
+  return c.face < scalp_face_.size() && scalp_face_[c.face] != 0;
+}
+
+std::vector<ScalpSample> MeshHead::sample_scalp(std::size_t count, std::uint64_t seed) const {
+  std::vector<ScalpSample> out(count);
+  parallel_for(0, count, [&](std::size_t i) {
+    Rng rng = Rng::for_item(seed, i);
+    TriangleAreaSampler::Sample s;
+    Vec3f p = Vec3f::Zero();
+    // Points pushed out near a concave edge may have a non-scalp face as
+    // their closest: those are redrawn (rare, keeps the density uniform).
+    for (int attempt = 0; attempt < 64; ++attempt) {
+      s = attempt == 0 ? sampler_.stratified(i, count, rng) : sampler_.uniform(rng);
+      p = push_outside(*this, s.point);
+      if (in_scalp(p)) break;
+    }
+    const Face& t = mesh_.faces[s.face];
+    Vec3f n = s.barycentric[0] * mesh_.normals[t[0]] + s.barycentric[1] * mesh_.normals[t[1]] +
+              s.barycentric[2] * mesh_.normals[t[2]];
+    const Vec3f fn = mesh_.face_normal(s.face).normalized();
+    n = n.norm() > 1e-6f && n.dot(fn) > 0 ? Vec3f(n.normalized()) : fn;
+    ScalpSample& r = out[i];
+    r.position = p;
+    r.normal = n;
+    r.uv = scalp_uv((p - uv_centre_).cwiseQuotient(uv_half_extent_).normalized());
+  }, 256);
+  return out;
+}
+
+// --- generation -----------------------------------------------------------------
+
+Strands generate_hairstyle(const HairstyleOptions& options, const HeadModel& head) {
+  options.validate();
+  const StyleParameters sp = options.style_parameters();
+  const std::size_t count = options.count, n = options.points_per_strand;
+  const GrowParams gp{sp.gravity, options.root_tilt, options.head_margin};
+
+  // Clump guides: own roots and streams, grown and styled like strands.
+  const std::size_t num_guides = sp.clumping > 0 ? std::min(options.num_clumps, count) : 0;
+  const std::vector<ScalpSample> guide_roots =
+      head.sample_scalp(num_guides, options.seed ^ kGuideRootSalt);
+  std::vector<Vec3f> guides(num_guides * n);
+  parallel_for(0, num_guides, [&](std::size_t c) {
+    Rng rng = Rng::for_item(options.seed ^ kGuideSalt, c);
+    const float length =
+        sp.length * (1.f + options.length_variation * static_cast<float>(rng.uniform(-1.0, 1.0)));
+    std::span<Vec3f> g(guides.data() + c * n, n);
+    grow_centreline(head, guide_roots[c], length, gp, rng, g);
+    add_waves_and_curls(g, sp, rng);
+  }, 8);
+  std::optional<GuideIndex> guide_index;
+  if (num_guides > 0) guide_index.emplace(guide_roots);
+
+  const std::vector<ScalpSample> roots = head.sample_scalp(count, options.seed ^ kRootSalt);
+  HAIRFAB_CHECK(roots.size() == count);
+
+  Strands out;
+  out.unit = LengthUnit::kCentimeter;
+  out.points.resize(count * n);
+  out.offsets.resize(count + 1);
+  for (std::size_t s = 0; s <= count; ++s) out.offsets[s] = static_cast<std::uint32_t>(s * n);
+  out.thickness.assign(count * n, options.thickness);
+  if (options.color) out.colors.resize(count * n);
+  out.root_uv.resize(count);
+
+  // Clump pull by point index: 0 at the root, sp.clumping at the tip.
+  std::vector<float> clump_weight(n);
+  for (std::size_t k = 0; k < n; ++k)
+    clump_weight[k] = sp.clumping * std::pow(static_cast<float>(k) / static_cast<float>(n - 1),
+                                             kClumpExponent);
+
+  Progress progress("generate", count);
+  parallel_for(0, count, [&](std::size_t s) {
+    Rng rng = Rng::for_item(options.seed, s);
+    const float length =
+        sp.length * (1.f + options.length_variation * static_cast<float>(rng.uniform(-1.0, 1.0)));
+    std::span<Vec3f> pts(out.points.data() + s * n, n);
+    grow_centreline(head, roots[s], length, gp, rng, pts);
+    add_waves_and_curls(pts, sp, rng);
+    if (guide_index) {
+      const Vec3f* g = guides.data() + guide_index->nearest(roots[s].position) * n;
+      for (std::size_t k = 1; k < n; ++k) pts[k] += clump_weight[k] * (g[k] - pts[k]);
+    }
+    if (sp.frizz > 0) {
+      // Uniform per axis in [-frizz, frizz]: RMS length of the jitter = frizz.
+      float arc = 0;
+      for (std::size_t k = 1; k < n; ++k) {
+        arc += length / static_cast<float>(n - 1);
+        const Vec3f jitter(static_cast<float>(rng.uniform(-1.0, 1.0)),
+                           static_cast<float>(rng.uniform(-1.0, 1.0)),
+                           static_cast<float>(rng.uniform(-1.0, 1.0)));
+        pts[k] += sp.frizz * smoothstep(kStyleRamp, arc) * jitter;
+      }
+    }
+    resolve_collisions(head, options.head_margin, pts);
+    if (options.color) {
+      const float f =
+          1.f + options.color_variation * static_cast<float>(rng.uniform(-1.0, 1.0));
+      const Vec3f c = (*options.color * f).cwiseMax(0.f).cwiseMin(1.f);
+      std::fill(out.colors.begin() + s * n, out.colors.begin() + (s + 1) * n, c);
+    }
+    out.root_uv[s] = roots[s].uv;
+    progress.advance();
+  }, 16);
+  progress.finish();
+  return out;
+}
+
+Strands generate_hairstyle(const HairstyleOptions& options, const TriMesh& head,
+                           const MeshHeadOptions& head_options) {
+  options.validate();  // before the (costlier) head set-up
+  const MeshHead mesh_head(head, head_options);
+  return generate_hairstyle(options, mesh_head);
+}
+
+}  // namespace hairfab

@@ -1,0 +1,52 @@
+// Strand points penetrating a head mesh (hairutil's "findpenet", with signed
+// distances instead of winding numbers) and pushing them back out.
+//
+// A point penetrates when its signed distance to the head (MeshDistance:
+// negative inside) is below `margin`. Points only are tested, not the
+// segments between them. Queries along a strand skip points that the
+// distance of the previous point proves to be farther than the margin
+// (distance is 1-Lipschitz: d_i >= d_{i-1} - |p_i - p_{i-1}|), so long hair
+// away from the head costs little. Results do not depend on thread count.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "hairfab/core/strands.h"
+#include "hairfab/geometry/mesh_distance.h"
+
+namespace hairfab {
+
+struct PenetrationOptions {
+  float margin = 0;            // clearance in mesh units, >= 0: closer points count (and are pushed to it)
+  bool skip_root = true;       // ignore the first point of each strand (roots sit on the scalp)
+  double strand_fraction = 0;  // a strand is affected when more than this share of its tested points penetrate, in [0, 1)
+  int max_iterations = 4;      // push-out: re-test and push again at most this often, in [1, 100]
+
+  void validate() const;
+};
+
+struct PenetrationReport {
+  std::size_t num_points_tested = 0;          // points considered (roots excluded with skip_root)
+  std::size_t num_points_inside = 0;          // signed distance < 0
+  std::size_t num_points_within_margin = 0;   // 0 <= signed distance < margin
+  std::size_t num_strands_affected = 0;
+  std::vector<std::uint32_t> affected_strands;  // ascending
+  float max_depth = 0;                        // deepest point below the surface, >= 0
+  std::size_t num_points_moved = 0;           // push_out_penetrations only
+};
+
+// Throws InvalidData when strands and head have different known units.
+PenetrationReport find_penetrations(const Strands& strands, const MeshDistance& head,
+                                    const PenetrationOptions& options = {});
+
+// Moves every penetrating point to closest surface point + (margin + a tiny
+// epsilon) along the surface pseudo-normal, repeating up to max_iterations
+// times where concave regions need it. Returns the report of the input
+// state with num_points_moved filled. Needs a closed, oriented head mesh for
+// meaningful signs.
+PenetrationReport push_out_penetrations(Strands& strands, const MeshDistance& head,
+                                        const PenetrationOptions& options = {});
+
+}  // namespace hairfab
