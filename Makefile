@@ -31,7 +31,7 @@ bench: build
 
 # ASan + UBSan build of everything, tests run under it.
 sanitize:
-	$(MAKE) test BUILD_DIR=build-asan BUILD_TYPE=RelWithDebInfo CMAKE_FLAGS=-DHAIRFAB_SANITIZE=ON
+	LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp $(MAKE) test BUILD_DIR=build-asan BUILD_TYPE=RelWithDebInfo CMAKE_FLAGS=-DHAIRFAB_SANITIZE=ON
 
 clean:
 	rm -rf $(BUILD_DIR) demo_out

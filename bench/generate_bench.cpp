@@ -28,8 +28,12 @@ void generate(benchmark::State& state, HairStyle style) {
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(o.count));
 }
 
-void BM_GenerateStraight10k(benchmark::State& state) { generate(state, HairStyle::kStraight); }
-void BM_GenerateCurly10k(benchmark::State& state) { generate(state, HairStyle::kCurly); }
+void BM_GenerateStraight10k(benchmark::State& state) {
+  generate(state, HairStyle::kStraight);
+}
+void BM_GenerateCurly10k(benchmark::State& state) {
+  generate(state, HairStyle::kCurly);
+}
 BENCHMARK(BM_GenerateStraight10k)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_GenerateCurly10k)->Unit(benchmark::kMillisecond)->UseRealTime();
 

@@ -155,7 +155,7 @@ Command make_demo_command() {
               StrandStats stats = compute_strand_stats(s);
               std::string table = format_strand_stats(stats, s.unit);
               std::ofstream(dir / "stats.txt") << table;
-              nlohmann::json j;
+              nlohmann::ordered_json j;
               for (const auto& [name, value] : strand_stats_fields(stats)) j[name] = value;
               std::ofstream(dir / "stats.json") << j.dump(2) << "\n";
               std::printf("%s", table.c_str());

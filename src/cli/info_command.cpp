@@ -19,12 +19,12 @@ struct InfoOptions {
   std::string kind = "auto";
 };
 
-nlohmann::json mesh_info(const TriMesh& m) {
+nlohmann::ordered_json mesh_info(const TriMesh& m) {
   MeshTopology topo(m);
   std::size_t components = 0;
   topo.face_components(&components);
   auto [lo, hi] = m.bounds();
-  nlohmann::json j;
+  nlohmann::ordered_json j;
   j["vertices"] = m.num_vertices();
   j["faces"] = m.num_faces();
   j["unit"] = std::string(unit_name(m.unit));
@@ -51,7 +51,7 @@ nlohmann::json mesh_info(const TriMesh& m) {
   return j;
 }
 
-void print_json_table(const std::string& title, const nlohmann::json& j) {
+void print_json_table(const std::string& title, const nlohmann::ordered_json& j) {
   std::printf("%s\n", title.c_str());
   for (auto it = j.begin(); it != j.end(); ++it)
     std::printf("  %-30s %s\n", it.key().c_str(), it.value().dump().c_str());
@@ -63,9 +63,9 @@ int run_info(const InfoOptions& o) {
   // A COLMAP text model folder.
   if (std::filesystem::is_directory(path)) {
     Scene scene = io::read_colmap_text(path);
-    nlohmann::json j;
+    nlohmann::ordered_json j;
     j["views"] = scene.views.size();
-    nlohmann::json views = nlohmann::json::array();
+    nlohmann::ordered_json views = nlohmann::ordered_json::array();
     for (const View& v : scene.views) {
       Eigen::Vector3d c = v.camera.center();
       views.push_back({{"image", v.image_name},
@@ -82,7 +82,7 @@ int run_info(const InfoOptions& o) {
   for (auto& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   if (ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".exr") {
     Image img = io::read_image(path);
-    nlohmann::json j = {{"width", img.width}, {"height", img.height}, {"channels", img.channels}};
+    nlohmann::ordered_json j = {{"width", img.width}, {"height", img.height}, {"channels", img.channels}};
     if (o.json) std::cout << j.dump(2) << "\n";
     else print_json_table("image " + path.string(), j);
     return 0;
@@ -91,7 +91,7 @@ int run_info(const InfoOptions& o) {
               (o.kind == "auto" && o.input.from.empty() &&
                io::detect_content(path) == io::FileContent::kMesh);
   if (mesh) {
-    nlohmann::json j = mesh_info(io::read_mesh(path));
+    nlohmann::ordered_json j = mesh_info(io::read_mesh(path));
     if (o.json) std::cout << j.dump(2) << "\n";
     else print_json_table("mesh " + path.string(), j);
     return 0;
@@ -99,7 +99,7 @@ int run_info(const InfoOptions& o) {
   Strands s = o.input.read();
   StrandStats stats = compute_strand_stats(s);
   if (o.json) {
-    nlohmann::json j;
+    nlohmann::ordered_json j;
     j["file"] = path.string();
     j["unit"] = std::string(unit_name(s.unit));
     for (const auto& [name, value] : strand_stats_fields(stats)) j[name] = value;

@@ -28,7 +28,7 @@ struct MeshDistanceOptions {
   // one opposite (closed, oriented, edge-manifold), which signed queries need.
   bool require_closed = false;
   // Largest number of triangles in a BVH leaf; in [1, 64].
-  int max_leaf_size = 4;
+  int max_leaf_size = 8;
 
   void validate() const;
 };

@@ -105,8 +105,8 @@ Field smooth_min_field(const Field& a, const Field& b, double k) {
 // id per (edge, step)), so the result is exactly closed.
 void icosphere(int n, std::vector<V3>& dirs, std::vector<Face>& faces) {
   const double t = (1.0 + std::sqrt(5.0)) / 2.0;
-  const V3 base[12] = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
-                       {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
+  const V3 base[12] = {{-1, t, 0},  {1, t, 0},  {-1, -t, 0}, {1, -t, 0}, {0, -1, t},  {0, 1, t},
+                       {0, -1, -t}, {0, 1, -t}, {t, 0, -1},  {t, 0, 1},  {-t, 0, -1}, {-t, 0, 1}};
   static const int kFaces[20][3] = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
                                     {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
                                     {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
@@ -133,12 +133,18 @@ void icosphere(int n, std::vector<V3>& dirs, std::vector<Face>& faces) {
     for (int j = 0; j <= n; ++j)
       for (int i = 0; i + j <= n; ++i) {
         std::uint32_t id;
-        if (i == 0 && j == 0) id = a;
-        else if (i == n) id = b;
-        else if (j == n) id = c;
-        else if (j == 0) id = edge_point(a, b, i);
-        else if (i == 0) id = edge_point(a, c, j);
-        else if (i + j == n) id = edge_point(b, c, j);
+        if (i == 0 && j == 0)
+          id = a;
+        else if (i == n)
+          id = b;
+        else if (j == n)
+          id = c;
+        else if (j == 0)
+          id = edge_point(a, b, i);
+        else if (i == 0)
+          id = edge_point(a, c, j);
+        else if (i + j == n)
+          id = edge_point(b, c, j);
         else {
           id = static_cast<std::uint32_t>(dirs.size());
           dirs.push_back((base[a] + (base[b] - base[a]) * (double(i) / n) +
@@ -177,7 +183,8 @@ Vec3f push_outside(const HeadModel& head, const Vec3f& p) {
 Vec2f scalp_uv(const Vec3f& direction) {
   const double y = std::clamp(static_cast<double>(direction.y()), -1.0, 1.0);
   const double rho = std::acos(y) / kPi;  // 0 at the crown, 1 at the bottom pole
-  const double h = std::hypot(static_cast<double>(direction.x()), static_cast<double>(direction.z()));
+  const double h =
+      std::hypot(static_cast<double>(direction.x()), static_cast<double>(direction.z()));
   if (h < 1e-12) return Vec2f(0.5f, y > 0 ? 0.5f : 1.f);
   return Vec2f(static_cast<float>(0.5 + 0.5 * rho * direction.x() / h),
                static_cast<float>(0.5 + 0.5 * rho * direction.z() / h));
@@ -213,10 +220,11 @@ TriangleAreaSampler::TriangleAreaSampler(std::span<const Vec3f> positions,
   };
   std::vector<std::pair<std::uint64_t, std::size_t>> order;
   for (std::size_t k = 0; k < corners.size(); ++k) {
-    const Vec3f q = (((corners[k][0] + corners[k][1] + corners[k][2]) / 3.f - lo)
-                         .cwiseQuotient(extent) * 1023.f)
-                        .cwiseMax(0.f)
-                        .cwiseMin(1023.f);
+    const Vec3f q =
+        (((corners[k][0] + corners[k][1] + corners[k][2]) / 3.f - lo).cwiseQuotient(extent) *
+         1023.f)
+            .cwiseMax(0.f)
+            .cwiseMin(1023.f);
     const std::uint64_t code = spread(static_cast<std::uint64_t>(q.x())) |
                                spread(static_cast<std::uint64_t>(q.y())) << 1 |
                                spread(static_cast<std::uint64_t>(q.z())) << 2;
@@ -239,8 +247,8 @@ TriangleAreaSampler::TriangleAreaSampler(std::span<const Vec3f> positions,
 TriangleAreaSampler::Sample TriangleAreaSampler::at(double position, Rng& rng) const {
   HAIRFAB_CHECK(!empty());
   const double target = std::clamp(position, 0.0, 1.0) * total_area();
-  std::size_t k = static_cast<std::size_t>(std::upper_bound(cdf_.begin(), cdf_.end(), target) -
-                                           cdf_.begin());
+  std::size_t k =
+      static_cast<std::size_t>(std::upper_bound(cdf_.begin(), cdf_.end(), target) - cdf_.begin());
   k = std::min(k, cdf_.size() - 1);
   // Uniform point in the triangle (square-root parameterization, Osada et
   // al., "Shape distributions", 2002).
@@ -257,7 +265,8 @@ TriangleAreaSampler::Sample TriangleAreaSampler::at(double position, Rng& rng) c
 
 TriangleAreaSampler::Sample TriangleAreaSampler::stratified(std::size_t i, std::size_t n,
                                                             Rng& rng) const {
-  const double u = (static_cast<double>(i) + rng.uniform()) / static_cast<double>(std::max<std::size_t>(n, 1));
+  const double u =
+      (static_cast<double>(i) + rng.uniform()) / static_cast<double>(std::max<std::size_t>(n, 1));
   return at(u, rng);
 }
 
@@ -316,8 +325,8 @@ double ParametricHead::sdf(const V3& p) const {
                         ellipsoid_sdf(p, kJawCentre * s, kJawRadii * s), kBlendJaw * s);
   if (options_.neck)
     d = smooth_min(d,
-                   rounded_cylinder_sdf(p, kNeckX * s, kNeckZ * s, kNeckRadius * s,
-                                        kNeckBottom * s, kNeckTop * s, kNeckRounding * s),
+                   rounded_cylinder_sdf(p, kNeckX * s, kNeckZ * s, kNeckRadius * s, kNeckBottom * s,
+                                        kNeckTop * s, kNeckRounding * s),
                    kBlendNeck * s);
   return d;
 }
@@ -418,32 +427,34 @@ Vec2f ParametricHead::uv(const Vec3f& p) const {
   return scalp_uv(cranium_direction(p.cast<double>()).cast<float>());
 }
 
-std::vector<ScalpSample> ParametricHead::sample_scalp(std::size_t count,
-                                                      std::uint64_t seed) const {
+std::vector<ScalpSample> ParametricHead::sample_scalp(std::size_t count, std::uint64_t seed) const {
   std::vector<ScalpSample> out(count);
-  parallel_for(0, count, [&](std::size_t i) {
-    Rng rng = Rng::for_item(seed, i);
-    Vec3f p = Vec3f::Zero();
-    bool found = false;
-    std::uint32_t face = 0;
-    for (int attempt = 0; attempt < kMaxRootAttempts && !found; ++attempt) {
-      // The first try keeps the stratum; retries (outside the hairline on a
-      // boundary face) draw anywhere, which keeps the density uniform.
-      const auto s = attempt == 0 ? sampler_.stratified(i, count, rng) : sampler_.uniform(rng);
-      face = s.face;
-      p = push_outside(*this, project_to_surface(s.point));
-      found = in_scalp(p);
-    }
-    if (!found) {
-      // Every candidate face has a scalp vertex, which lies on the surface.
-      for (std::uint32_t v : sample_faces_[face])
-        if (sample_vertex_in_scalp_[v]) p = push_outside(*this, sample_positions_[v]);
-    }
-    ScalpSample& r = out[i];
-    r.position = p;
-    r.normal = gradient(p);
-    r.uv = uv(p);
-  }, 256);
+  parallel_for(
+      0, count,
+      [&](std::size_t i) {
+        Rng rng = Rng::for_item(seed, i);
+        Vec3f p = Vec3f::Zero();
+        bool found = false;
+        std::uint32_t face = 0;
+        for (int attempt = 0; attempt < kMaxRootAttempts && !found; ++attempt) {
+          // The first try keeps the stratum; retries (outside the hairline on a
+          // boundary face) draw anywhere, which keeps the density uniform.
+          const auto s = attempt == 0 ? sampler_.stratified(i, count, rng) : sampler_.uniform(rng);
+          face = s.face;
+          p = push_outside(*this, project_to_surface(s.point));
+          found = in_scalp(p);
+        }
+        if (!found) {
+          // Every candidate face has a scalp vertex, which lies on the surface.
+          for (std::uint32_t v : sample_faces_[face])
+            if (sample_vertex_in_scalp_[v]) p = push_outside(*this, sample_positions_[v]);
+        }
+        ScalpSample& r = out[i];
+        r.position = p;
+        r.normal = gradient(p);
+        r.uv = uv(p);
+      },
+      256);
   return out;
 }
 
@@ -456,12 +467,15 @@ TriMesh ParametricHead::mesh(int resolution) const {
   m.positions.resize(dirs.size());
   m.normals.resize(dirs.size());
   NamedScalars scalp{"scalp", std::vector<float>(dirs.size())};
-  parallel_for(0, dirs.size(), [&](std::size_t v) {
-    const V3 p = surface_along(dirs[v]);
-    m.positions[v] = p.cast<float>();
-    m.normals[v] = sdf_gradient(p).cast<float>();
-    scalp.values[v] = in_scalp(m.positions[v]) ? 1.f : 0.f;
-  }, 256);
+  parallel_for(
+      0, dirs.size(),
+      [&](std::size_t v) {
+        const V3 p = surface_along(dirs[v]);
+        m.positions[v] = p.cast<float>();
+        m.normals[v] = sdf_gradient(p).cast<float>();
+        scalp.values[v] = in_scalp(m.positions[v]) ? 1.f : 0.f;
+      },
+      256);
   m.scalars.push_back(std::move(scalp));
   m.unit = LengthUnit::kCentimeter;
   return m;

@@ -1,7 +1,7 @@
 // Head models for hair growth: a signed distance field plus a scalp region
 // with area-uniform root sampling. ParametricHead is an analytic head (the
 // embedded default of the hairstyle generator and of the demo); a head given
-// as a mesh is adapted by MeshHead (strands/hairstyle_generator.h).
+// as a mesh is adapted by MeshHead (geometry/mesh_head.h).
 //
 // Coordinate convention, shared by every head model and the generator (later
 // code calibrates user heads to it): centimetres (as USC-HairSalon), +y up
@@ -97,13 +97,16 @@ Vec2f scalp_uv(const Vec3f& direction);
 // Stratified area sampling over a subset of a mesh's triangles: sample i of
 // n falls at area-CDF position (i + jitter)/n, so every triangle receives
 // the floor or ceiling of its expected share (stratified sampling, Mitchell,
-// "Consequences of stratified sampling in graphics", SIGGRAPH 1996).
+// "Consequences of stratified sampling in graphics", SIGGRAPH 1996). The
+// faces are ordered along a Morton curve of their centroids, so consecutive
+// strata are neighbours on the surface and samples spread evenly in 2D
+// (about a third of the near-coincident pairs of independent sampling).
 class TriangleAreaSampler {
  public:
   struct Sample {
-    std::uint32_t face = 0;                // index into the mesh's faces
-    Vec3f barycentric = Vec3f::Zero();     // weights of the face's 3 vertices
-    Vec3f point = Vec3f::Zero();           // the point itself
+    std::uint32_t face = 0;             // index into the mesh's faces
+    Vec3f barycentric = Vec3f::Zero();  // weights of the face's 3 vertices
+    Vec3f point = Vec3f::Zero();        // the point itself
   };
 
   TriangleAreaSampler() = default;
@@ -128,12 +131,14 @@ class TriangleAreaSampler {
 };
 
 struct ParametricHeadOptions {
-  float scale = 1.f;                // uniform size factor, in [0.01, 100]; 1 = 21 cm chin to crown
-  bool neck = true;                 // include the neck (down to 16 cm below the centre)
-  float hairline_front_deg = 25.f;  // scalp's lower edge above the forehead, degrees of elevation, [-85, 85]
+  float scale = 1.f;  // uniform size factor, in [0.01, 100]; 1 = 21 cm chin to crown
+  bool neck = true;   // include the neck (down to 16 cm below the centre)
+  float hairline_front_deg =
+      25.f;  // scalp's lower edge above the forehead, degrees of elevation, [-85, 85]
   float hairline_side_deg = 0.f;    // scalp's lower edge above the ears, degrees, [-85, 85]
   float hairline_back_deg = -45.f;  // scalp's lower edge at the nape, degrees, [-85, 85]
-  int sampling_resolution = 48;     // icosphere subdivision of the mesh the root sampler stratifies over, [4, 256]
+  int sampling_resolution =
+      48;  // icosphere subdivision of the mesh the root sampler stratifies over, [4, 256]
 
   void validate() const;
 };

@@ -47,8 +47,9 @@ TEST(ParametricHead, MeshVerticesLieOnTheSurfaceAndFacesPointOutward) {
   for (std::size_t f = 0; f < m.num_faces(); ++f) {
     const Vec3f n = m.face_normal(f);
     ASSERT_GT(n.norm(), 0.f) << "degenerate face " << f;
-    const Vec3f c = (m.positions[m.faces[f][0]] + m.positions[m.faces[f][1]] +
-                     m.positions[m.faces[f][2]]) / 3.f;
+    const Vec3f c =
+        (m.positions[m.faces[f][0]] + m.positions[m.faces[f][1]] + m.positions[m.faces[f][2]]) /
+        3.f;
     ASSERT_GT(n.normalized().dot(head.gradient(c)), 0.5f) << "face " << f;
   }
   // Volume approaches that of the analytic head from below as the mesh refines.
@@ -62,8 +63,8 @@ TEST(ParametricHead, DimensionsFollowTheConvention) {
   const ParametricHead head(no_neck);
   const auto [lo, hi] = head.mesh(48).bounds();
   const Vec3f size = hi - lo;
-  EXPECT_NEAR(size.y(), 21.f, 0.6f);  // chin to crown
-  EXPECT_GT(size.z(), size.x());      // deeper than wide
+  EXPECT_NEAR(size.y(), 21.f, 0.6f);                  // chin to crown
+  EXPECT_GT(size.z(), size.x());                      // deeper than wide
   EXPECT_NEAR(0.5f * (lo.x() + hi.x()), 0.f, 1e-3f);  // left-right symmetric
   // The face (jaw) is in front: the lowest point of the head is at z > 0.
   const TriMesh m = head.mesh(48);
@@ -134,13 +135,13 @@ TEST(ParametricHead, ScalpRegionFollowsTheHairline) {
   const auto surface = [&](float x, float y, float z) {
     return head.project_to_surface(head.projection_centre() + Vec3f(x, y, z));
   };
-  EXPECT_TRUE(head.in_scalp(surface(0, 1, 0)));       // crown
-  EXPECT_TRUE(head.in_scalp(surface(0, 0.2f, -1)));   // back of the head
-  EXPECT_TRUE(head.in_scalp(surface(0, -0.2f, -1)));  // towards the nape
-  EXPECT_FALSE(head.in_scalp(surface(0, 0, 1)));      // face
-  EXPECT_FALSE(head.in_scalp(surface(0, -1, 0.3f)));  // chin / neck
-  EXPECT_FALSE(head.in_scalp(surface(0, -1, -0.1f))); // neck
-  EXPECT_TRUE(head.in_scalp(surface(1, 0.5f, 0)));    // above the ears
+  EXPECT_TRUE(head.in_scalp(surface(0, 1, 0)));          // crown
+  EXPECT_TRUE(head.in_scalp(surface(0, 0.2f, -1)));      // back of the head
+  EXPECT_TRUE(head.in_scalp(surface(0, -0.2f, -1)));     // towards the nape
+  EXPECT_FALSE(head.in_scalp(surface(0, 0, 1)));         // face
+  EXPECT_FALSE(head.in_scalp(surface(0, -1, 0.3f)));     // chin / neck
+  EXPECT_FALSE(head.in_scalp(surface(0, -1, -0.1f)));    // neck
+  EXPECT_TRUE(head.in_scalp(surface(1, 0.5f, 0)));       // above the ears
   EXPECT_FALSE(head.in_scalp(surface(1, -0.4f, 0.2f)));  // below the ears
   // A scalp area of a few hundred cm^2 (adult scalps are ~600-700 cm^2).
   EXPECT_GT(head.scalp_area(), 400.0);
@@ -179,8 +180,9 @@ TEST(ParametricHead, ScalpSamplesAreUniformByArea) {
   };
   double area[8] = {}, total = 0;
   for (std::size_t f = 0; f < m.num_faces(); ++f) {
-    const Vec3f c = (m.positions[m.faces[f][0]] + m.positions[m.faces[f][1]] +
-                     m.positions[m.faces[f][2]]) / 3.f;
+    const Vec3f c =
+        (m.positions[m.faces[f][0]] + m.positions[m.faces[f][1]] + m.positions[m.faces[f][2]]) /
+        3.f;
     if (!head.in_scalp(c)) continue;
     const double a = 0.5 * m.face_normal(f).norm();
     area[octant(c)] += a;
@@ -191,8 +193,7 @@ TEST(ParametricHead, ScalpSamplesAreUniformByArea) {
   const auto samples = head.sample_scalp(n, 99);
   double count[8] = {};
   for (const auto& s : samples) count[octant(s.position)] += 1;
-  for (int o = 0; o < 8; ++o)
-    EXPECT_NEAR(count[o] / n, area[o] / total, 0.01) << "octant " << o;
+  for (int o = 0; o < 8; ++o) EXPECT_NEAR(count[o] / n, area[o] / total, 0.01) << "octant " << o;
 }
 
 TEST(ParametricHead, StratifiedSamplesAreEvenlySpread) {

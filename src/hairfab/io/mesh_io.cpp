@@ -54,7 +54,8 @@ std::optional<MeshFormat> mesh_format_from_path(const std::filesystem::path& pat
 TriMesh read_mesh(const std::filesystem::path& path, std::optional<MeshFormat> format) {
   MeshFormat f = resolve_format(path, format);
   if (f == MeshFormat::k3mf) return read_3mf(path);
-  std::vector<char> bytes = read_file_bytes(path);
+  MappedFile file(path);
+  std::span<const char> bytes = file.bytes();
   switch (f) {
     case MeshFormat::kPly: return parse_ply_mesh(bytes, path.string());
     case MeshFormat::kObj: return parse_obj_mesh(bytes, path.string());
@@ -80,8 +81,9 @@ FileContent detect_content(const std::filesystem::path& path) {
   std::string ext = lower(path.extension().string());
   if (ext == ".stl" || ext == ".3mf") return FileContent::kMesh;
   if (ext == ".ply" || ext == ".obj") {
-    std::vector<char> bytes = read_file_bytes(path);
-    bool faces = ext == ".ply" ? ply_has_faces(bytes, path.string()) : obj_has_faces(bytes);
+    MappedFile file(path);
+    bool faces = ext == ".ply" ? ply_has_faces(file.bytes(), path.string())
+                               : obj_has_faces(file.bytes());
     return faces ? FileContent::kMesh : FileContent::kStrands;
   }
   return FileContent::kStrands;

@@ -144,6 +144,140 @@ void gather_field(unsigned char* dst, const char* src, std::size_t count, std::s
   }
 }
 
+// Strided copy of `count` fields of S bytes between arrays of different strides.
+template <std::size_t S>
+void copy_strided(unsigned char* dst, std::size_t dst_stride, const char* src,
+                  std::size_t src_stride, std::size_t count) {
+  for (std::size_t r = 0; r < count; ++r) std::memcpy(dst + r * dst_stride, src + r * src_stride, S);
+}
+
+void copy_field(unsigned char* dst, std::size_t dst_stride, const char* src, std::size_t src_stride,
+                std::size_t count, std::size_t size) {
+  switch (size) {
+    case 1: copy_strided<1>(dst, dst_stride, src, src_stride, count); break;
+    case 2: copy_strided<2>(dst, dst_stride, src, src_stride, count); break;
+    case 4: copy_strided<4>(dst, dst_stride, src, src_stride, count); break;
+    default: copy_strided<8>(dst, dst_stride, src, src_stride, count); break;
+  }
+}
+
+// A list length of `type` stored at `raw` (file byte order); -1 when negative.
+std::int64_t decode_count(const char* raw, PlyType type, bool swap) {
+  unsigned char b[8] = {};
+  const std::size_t n = ply_type_size(type);
+  std::memcpy(b, raw, n);
+  if (swap) std::reverse(b, b + n);
+  switch (type) {
+    case PlyType::kInt8: { std::int8_t v; std::memcpy(&v, b, 1); return v; }
+    case PlyType::kUint8: return b[0];
+    case PlyType::kInt16: { std::int16_t v; std::memcpy(&v, b, 2); return v; }
+    case PlyType::kUint16: { std::uint16_t v; std::memcpy(&v, b, 2); return v; }
+    case PlyType::kInt32: { std::int32_t v; std::memcpy(&v, b, 4); return v; }
+    case PlyType::kUint32: { std::uint32_t v; std::memcpy(&v, b, 4); return v; }
+    default: return -1;  // the header parser only admits integer count types
+  }
+}
+
+// Rows with lists. Pass 1 walks the rows through the ByteReader (every
+// length checked against the bytes left) and learns each list's total and
+// whether all its rows have the same length; then storage is allocated
+// exactly once. When every list is uniform (triangle faces), the rows have
+// a fixed layout and are de-interleaved with strided copies; otherwise
+// pass 2 walks the validated block row by row.
+void read_list_element(PlyElement& e, ByteReader& in, bool swap, const std::string& what) {
+  const std::size_t count = static_cast<std::size_t>(e.count);
+  struct ListInfo {
+    std::uint64_t total = 0, first = 0;
+    bool uniform = true;
+  };
+  std::vector<ListInfo> info(e.properties.size());
+  const std::size_t start = in.offset();
+  for (std::size_t r = 0; r < count; ++r) {
+    for (std::size_t i = 0; i < e.properties.size(); ++i) {
+      const PlyProperty& p = e.properties[i];
+      if (!p.is_list) {
+        in.skip(ply_type_size(p.type), what);
+        continue;
+      }
+      const std::size_t at = in.offset();
+      const std::int64_t n = decode_count(in.read_bytes(ply_type_size(p.count_type), what).data(), p.count_type, swap);
+      const std::size_t size = ply_type_size(p.type);
+      if (n < 0)
+        throw IoError(in.source(), what + " row " + std::to_string(r) + ": list '" + p.name + "' has a negative length",
+                      {.byte_offset = at, .line = std::nullopt});
+      const auto un = static_cast<std::uint64_t>(n);
+      if (un > in.remaining() / size)
+        throw IoError(in.source(),
+                      what + " row " + std::to_string(r) + ": list '" + p.name + "' of " + std::to_string(un) +
+                          " items needs " + std::to_string(un * size) + " bytes but only " +
+                          std::to_string(in.remaining()) + " remain",
+                      {.byte_offset = at, .line = std::nullopt});
+      in.skip(un * size, what);
+      ListInfo& li = info[i];
+      if (r == 0) li.first = un;
+      li.uniform = li.uniform && un == li.first;
+      li.total += un;
+    }
+  }
+  const std::size_t bytes = in.offset() - start;
+  in.seek(start, what);
+  const char* block = in.read_bytes(bytes, what).data();
+
+  bool uniform = true;
+  for (std::size_t i = 0; i < e.properties.size(); ++i)
+    if (e.properties[i].is_list) uniform = uniform && info[i].uniform;
+  for (std::size_t i = 0; i < e.properties.size(); ++i) {
+    PlyProperty& p = e.properties[i];
+    p.values.resize((p.is_list ? info[i].total : count) * ply_type_size(p.type));
+    p.list_offsets.clear();
+    p.uniform_size = 0;
+    if (p.is_list && uniform) p.uniform_size = info[i].first;
+    if (p.is_list && !uniform) {
+      p.list_offsets.resize(count + 1);
+      p.list_offsets[0] = 0;
+    }
+  }
+  if (uniform && count > 0) {
+    const std::size_t row = bytes / count;
+    std::size_t field = 0;
+    for (PlyProperty& p : e.properties) {
+      const std::size_t size = ply_type_size(p.type);
+      if (!p.is_list) {
+        copy_field(p.values.data(), size, block + field, row, count, size);
+        field += size;
+        continue;
+      }
+      field += ply_type_size(p.count_type);
+      const std::size_t n = static_cast<std::size_t>(p.uniform_size);
+      for (std::size_t k = 0; k < n; ++k)
+        copy_field(p.values.data() + k * size, n * size, block + field + k * size, row, count, size);
+      field += n * size;
+    }
+  } else if (count > 0) {
+    std::size_t pos = 0;
+    std::vector<std::uint64_t> filled(e.properties.size(), 0);
+    for (std::size_t r = 0; r < count; ++r) {
+      for (std::size_t i = 0; i < e.properties.size(); ++i) {
+        PlyProperty& p = e.properties[i];
+        const std::size_t size = ply_type_size(p.type);
+        if (!p.is_list) {
+          std::memcpy(p.values.data() + r * size, block + pos, size);
+          pos += size;
+          continue;
+        }
+        const auto n = static_cast<std::uint64_t>(decode_count(block + pos, p.count_type, swap));
+        pos += ply_type_size(p.count_type);
+        std::memcpy(p.values.data() + filled[i] * size, block + pos, n * size);
+        pos += n * size;
+        filled[i] += n;
+        p.list_offsets[r + 1] = filled[i];
+      }
+    }
+  }
+  if (swap)
+    for (PlyProperty& p : e.properties) reverse_each(p.values.data(), p.num_values(), ply_type_size(p.type));
+}
+
 void read_binary(PlyFile& ply, std::span<const char> bytes, std::size_t data_offset,
                  const std::string& source) {
   const bool swap = ply.format == PlyFormat::kBinaryBigEndian;
@@ -180,64 +314,7 @@ void read_binary(PlyFile& ply, std::span<const char> bytes, std::size_t data_off
       }
       continue;
     }
-    std::size_t num_lists = 0;
-    for (const PlyProperty& p : e.properties) num_lists += p.is_list;
-    for (PlyProperty& p : e.properties) {
-      if (p.is_list) {
-        p.list_offsets.clear();
-        p.list_offsets.reserve(count + 1);
-        p.list_offsets.push_back(0);
-        // Triangles are the common case: guess three items per row, never
-        // more than the input could hold.
-        p.values.reserve(std::min(count * 3 * ply_type_size(p.type), in.remaining() / num_lists));
-      } else {
-        p.values.resize(count * ply_type_size(p.type));
-      }
-    }
-    for (std::size_t r = 0; r < count; ++r) {
-      for (PlyProperty& p : e.properties) {
-        const std::size_t size = ply_type_size(p.type);
-        if (!p.is_list) {
-          std::memcpy(p.values.data() + r * size, in.read_bytes(size, what).data(), size);
-          continue;
-        }
-        const std::size_t count_offset = in.offset();
-        const std::size_t csize = ply_type_size(p.count_type);
-        unsigned char raw[8] = {};
-        std::memcpy(raw, in.read_bytes(csize, what).data(), csize);
-        if (swap) std::reverse(raw, raw + csize);
-        bool negative = false;
-        std::uint64_t n = visit_ply_type(p.count_type, [&](auto tag) -> std::uint64_t {
-          using T = decltype(tag);
-          T v;
-          std::memcpy(&v, raw, sizeof(T));
-          if constexpr (std::is_signed_v<T> && std::is_integral_v<T>) {
-            if (v < 0) negative = true;
-            return negative ? 0 : static_cast<std::uint64_t>(v);
-          } else if constexpr (std::is_integral_v<T>) {
-            return static_cast<std::uint64_t>(v);
-          } else {
-            return 0;
-          }
-        });
-        if (negative)
-          throw IoError(source, what + " row " + std::to_string(r) + ": list '" + p.name +
-                                    "' has a negative length",
-                        {.byte_offset = count_offset, .line = std::nullopt});
-        if (n > in.remaining() / size)
-          throw IoError(source, what + " row " + std::to_string(r) + ": list '" + p.name +
-                                    "' of " + std::to_string(n) + " items needs " +
-                                    std::to_string(n * size) + " bytes but only " +
-                                    std::to_string(in.remaining()) + " remain",
-                        {.byte_offset = count_offset, .line = std::nullopt});
-        auto items = in.read_bytes(n * size, what);
-        p.values.insert(p.values.end(), items.begin(), items.end());
-        p.list_offsets.push_back(p.list_offsets.back() + n);
-      }
-    }
-    if (swap)
-      for (PlyProperty& p : e.properties)
-        reverse_each(p.values.data(), p.num_values(), ply_type_size(p.type));
+    read_list_element(e, in, swap, what);
   }
 }
 
@@ -371,6 +448,18 @@ void read_ascii(PlyFile& ply, LineReader& lines, std::span<const char> bytes,
                    ": unexpected extra value " + show(tok) + " (the header declares " +
                    std::to_string(e.properties.size()) + " properties)");
     }
+    // Lists of equal length (triangle faces) need no per-row offsets.
+    for (PlyProperty& p : e.properties) {
+      if (!p.is_list) continue;
+      const std::uint64_t n = count ? p.list_offsets[1] : 0;
+      bool uniform = true;
+      for (std::size_t r = 0; r < count && uniform; ++r) uniform = p.list_offsets[r + 1] - p.list_offsets[r] == n;
+      if (uniform) {
+        p.list_offsets.clear();
+        p.list_offsets.shrink_to_fit();
+        p.uniform_size = n;
+      }
+    }
   }
 }
 
@@ -412,10 +501,21 @@ void check_writable(const PlyFile& ply) {
         continue;
       }
       if (!ply_type_is_integer(p.count_type)) throw InvalidData(where + ": list count type is not an integer");
+      const std::uint64_t cap = max_count(p.count_type);
+      if (p.list_offsets.empty()) {
+        if (p.uniform_size > cap)
+          throw InvalidData(where + ": lists of " + std::to_string(p.uniform_size) + " items do not fit the count type " +
+                            std::string(ply_type_name(p.count_type)));
+        if (p.uniform_size != 0 && e.count > p.num_values() / p.uniform_size)
+          throw InvalidData(where + ": fewer items than rows x uniform_size");
+        if (p.num_values() != e.count * p.uniform_size)
+          throw InvalidData(where + " has " + std::to_string(p.num_values()) + " items, expected " +
+                            std::to_string(e.count) + " rows x " + std::to_string(p.uniform_size));
+        continue;
+      }
       if (p.list_offsets.size() != e.count + 1 || p.list_offsets.front() != 0 ||
           p.list_offsets.back() != p.num_values())
         throw InvalidData(where + ": list offsets do not match the rows and items");
-      const std::uint64_t cap = max_count(p.count_type);
       for (std::size_t r = 0; r < e.count; ++r) {
         if (p.list_offsets[r + 1] < p.list_offsets[r])
           throw InvalidData(where + ": list offsets decrease at row " + std::to_string(r));
@@ -483,8 +583,8 @@ void write_binary(const PlyFile& ply, std::string& out) {
         const std::size_t size = ply_type_size(p.type);
         std::size_t first = r, n = 1;
         if (p.is_list) {
-          first = p.list_offsets[r];
-          n = p.list_offsets[r + 1] - first;
+          first = p.list_begin(r);
+          n = p.list_size(r);
           append_count(out, p.count_type, n, swap);
         }
         const std::size_t at = out.size();
@@ -503,8 +603,8 @@ void write_ascii(const PlyFile& ply, std::string& out) {
       for (const PlyProperty& p : e.properties) {
         std::size_t first = r, n = 1;
         if (p.is_list) {
-          first = p.list_offsets[r];
-          n = p.list_offsets[r + 1] - first;
+          first = p.list_begin(r);
+          n = p.list_size(r);
           if (!first_token) out += ' ';
           append_number(out, static_cast<unsigned long long>(n));
           first_token = false;
@@ -592,8 +692,8 @@ IoError::Location PlyFile::location(const PlyElement& e, std::uint64_t row) cons
   if (format == PlyFormat::kAscii) return {.byte_offset = std::nullopt, .line = e.first_line + row};
   std::uint64_t offset = e.data_offset + row * fixed_row_size(e);
   for (const PlyProperty& p : e.properties)
-    if (p.is_list && row < p.list_offsets.size())
-      offset += p.list_offsets[row] * ply_type_size(p.type);
+    if (p.is_list && (p.list_offsets.empty() || row < p.list_offsets.size()))
+      offset += p.list_begin(row) * ply_type_size(p.type);
   return {.byte_offset = offset, .line = std::nullopt};
 }
 

@@ -116,7 +116,10 @@ To ply_convert(From v) {
 // One property of an element, with its data.
 //   scalar: values holds #rows values of `type`
 //   list:   values holds all items of all rows back to back; row r owns items
-//           [list_offsets[r], list_offsets[r+1]) (list_offsets has #rows+1 entries)
+//           [list_begin(r), list_begin(r) + list_size(r)). Either list_offsets
+//           holds #rows+1 prefix sums, or it is empty and every row has
+//           uniform_size items (what parse_ply produces for binary lists of
+//           equal length, e.g. triangle faces: no per-row bookkeeping).
 struct PlyProperty {
   std::string name;
   PlyType type = PlyType::kFloat32;      // value type (of the items, for a list)
@@ -124,9 +127,16 @@ struct PlyProperty {
   PlyType count_type = PlyType::kUint8;  // type of a list's length (lists only)
 
   std::vector<unsigned char> values;        // packed, native endianness
-  std::vector<std::uint64_t> list_offsets;  // lists only
+  std::vector<std::uint64_t> list_offsets;  // lists: #rows+1 prefix sums, or empty
+  std::uint64_t uniform_size = 0;           // lists with empty list_offsets: items per row
 
   std::size_t num_values() const { return values.size() / ply_type_size(type); }
+  std::uint64_t list_begin(std::size_t row) const {
+    return list_offsets.empty() ? row * uniform_size : list_offsets[row];
+  }
+  std::uint64_t list_size(std::size_t row) const {
+    return list_offsets.empty() ? uniform_size : list_offsets[row + 1] - list_offsets[row];
+  }
 
   // Value i (item i for lists) converted to T with ply_convert.
   template <typename T>
@@ -201,6 +211,16 @@ struct PlyProperty {
     p.is_list = true;
     p.count_type = count_type;
     p.list_offsets = std::move(offsets);
+    return p;
+  }
+  // A list property whose rows all have `size` items (items.size() = #rows * size).
+  template <typename T>
+  static PlyProperty uniform_list(std::string name, PlyType count_type, std::span<const T> items,
+                                  std::uint64_t size) {
+    PlyProperty p = scalar<T>(std::move(name), items);
+    p.is_list = true;
+    p.count_type = count_type;
+    p.uniform_size = size;
     return p;
   }
 };

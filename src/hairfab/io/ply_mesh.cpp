@@ -46,7 +46,7 @@ void triangulate(const PlyFile& ply, const PlyElement& face, const PlyProperty& 
   out.reserve(items > 2 * rows ? items - 2 * rows : 0);
   const unsigned char* data = list.values.data();
   for (std::size_t r = 0; r < rows; ++r) {
-    const std::uint64_t first = list.list_offsets[r], n = list.list_offsets[r + 1] - first;
+    const std::uint64_t first = list.list_begin(r), n = list.list_size(r);
     auto fail = [&](const std::string& why) {
       throw IoError(source, "element '" + face.name + "' row " + std::to_string(r) + ": " + why,
                     ply.location(face, r));
@@ -171,8 +171,6 @@ std::string serialize_ply_mesh(const TriMesh& mesh, bool ascii) {
   PlyElement face;
   face.name = "face";
   face.count = nf;
-  std::vector<std::uint64_t> offsets(nf + 1);
-  for (std::size_t f = 0; f <= nf; ++f) offsets[f] = 3 * f;
   auto corner = [&](std::size_t i) { return mesh.faces[i / 3][i % 3]; };
   PlyProperty list =
       nv <= static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max())
@@ -182,7 +180,7 @@ std::string serialize_ply_mesh(const TriMesh& mesh, bool ascii) {
           : PlyProperty::generate<std::uint32_t>("vertex_indices", 3 * nf, corner);
   list.is_list = true;
   list.count_type = PlyType::kUint8;
-  list.list_offsets = std::move(offsets);
+  list.uniform_size = 3;
   face.properties.push_back(std::move(list));
   ply.elements.push_back(std::move(face));
   return serialize_ply(ply);

@@ -90,6 +90,7 @@ void expect_same(const PlyFile& a, const PlyFile& b) {
       if (x.properties[p].is_list) {
         EXPECT_EQ(x.properties[p].count_type, y.properties[p].count_type);
         EXPECT_EQ(x.properties[p].list_offsets, y.properties[p].list_offsets);
+        EXPECT_EQ(x.properties[p].uniform_size, y.properties[p].uniform_size);
       }
       EXPECT_EQ(x.properties[p].values, y.properties[p].values);  // bit-exact
     }
@@ -106,6 +107,46 @@ TEST(PlyGeneric, RoundTripsEveryTypeInEveryFormat) {
     // Writing what we read gives the same bytes.
     EXPECT_EQ(serialize_ply(back), bytes);
   }
+}
+
+TEST(PlyGeneric, UniformListsNeedNoOffsets) {
+  // Rows of 3 items (triangles) with a scalar and a second, uniform list.
+  PlyFile ply;
+  PlyElement e;
+  e.name = "face";
+  e.count = 4;
+  std::vector<std::int32_t> idx = {0, 1, 2, 2, 1, 3, 3, 1, 0, 7, 8, 9};
+  std::vector<std::uint8_t> flags = {1, 2, 3, 4};
+  std::vector<float> uv = {0.f, 1.f, 2.f, 3.f, 4.f, 5.f, 6.f, 7.f};
+  e.properties.push_back(PlyProperty::uniform_list<std::int32_t>("vertex_indices", PlyType::kUint8, idx, 3));
+  e.properties.push_back(PlyProperty::scalar<std::uint8_t>("flags", flags));
+  e.properties.push_back(PlyProperty::uniform_list<float>("uv", PlyType::kUint16, uv, 2));
+  ply.elements.push_back(e);
+  for (PlyFormat f : {PlyFormat::kAscii, PlyFormat::kBinaryLittleEndian, PlyFormat::kBinaryBigEndian}) {
+    SCOPED_TRACE(std::string(ply_format_name(f)));
+    ply.format = f;
+    std::string bytes = serialize_ply(ply);
+    PlyFile back = parse_ply(as_bytes(bytes), "uniform.ply");
+    expect_same(ply, back);
+    const PlyProperty& list = back.elements[0].properties[0];
+    EXPECT_TRUE(list.list_offsets.empty());
+    EXPECT_EQ(list.list_begin(2), 6u);
+    EXPECT_EQ(list.list_size(2), 3u);
+    if (f != PlyFormat::kAscii) {
+      // Row r starts at r * (1 + 12 + 1 + 2 + 8) bytes.
+      EXPECT_EQ(*back.location(back.elements[0], 3).byte_offset, back.elements[0].data_offset + 3 * 24);
+    }
+    // The same rows written with explicit offsets give the same bytes.
+    PlyFile explicit_offsets = ply;
+    explicit_offsets.elements[0].properties[0].list_offsets = {0, 3, 6, 9, 12};
+    explicit_offsets.elements[0].properties[2].list_offsets = {0, 2, 4, 6, 8};
+    EXPECT_EQ(serialize_ply(explicit_offsets), bytes);
+  }
+  PlyFile bad = ply;
+  bad.elements[0].properties[0].uniform_size = 4;  // 12 items are not 4 rows of 4
+  EXPECT_THROW(serialize_ply(bad), InvalidData);
+  bad.elements[0].properties[0].uniform_size = 300;  // does not fit a uchar count
+  EXPECT_THROW(serialize_ply(bad), InvalidData);
 }
 
 TEST(PlyGeneric, AsciiNanRoundTripsAsNan) {

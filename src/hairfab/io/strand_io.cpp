@@ -89,8 +89,8 @@ Strands parse_strands(std::span<const char> bytes, StrandFormat format, const st
 
 Strands read_strands(const std::filesystem::path& path, std::optional<StrandFormat> format) {
   StrandFormat f = resolve_format(path, format);
-  std::vector<char> bytes = read_file_bytes(path);
-  return parse_strands(bytes, f, path.string());
+  MappedFile file(path);
+  return parse_strands(file.bytes(), f, path.string());
 }
 
 std::string serialize_strands(const Strands& strands, StrandFormat format,

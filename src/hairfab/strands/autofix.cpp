@@ -1,11 +1,13 @@
 #include "hairfab/strands/autofix.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <string>
 #include <vector>
 
+#include "hairfab/strands/point_grid.h"
 #include "hairfab/util/error.h"
 #include "hairfab/util/parallel.h"
 
@@ -32,34 +34,35 @@ float fix_unit_interval(float v, std::size_t& fixes) {
   return v;
 }
 
+// Root choice (see autofix.h), in two steps.
+//
+// 1. Without a mesh, the whole file's orientation: a Lloyd-style 2-cluster
+//    split of the strand ends (each strand's root is its end nearer a centre
+//    H, H moves to the centroid of those roots, until stable). Both "H among
+//    the roots" and "H among the tips" are stable, so the split whose root
+//    set has the smaller spread wins. If it reverses most strands, the file
+//    is taken to be stored tip first. Centroid distances are not used per
+//    strand: on real hairstyles hair wrapping around the head often ends
+//    nearer the centre than it starts.
+// 2. Individual strands, against that orientation (or against the mesh
+//    decisions): a root sits among the other strands' roots, a tip rarely
+//    does. With d6 the distance from an end to the 6th nearest other root
+//    (infinite beyond 8 median root spacings), a strand is reversed only on
+//    clear evidence: d6 of its other end is less than half d6 of its
+//    provisional root. Iterated while that changes (at most 6 passes).
 
-// Mesh-free root choice (see autofix.h). Lloyd-style 2-cluster refinement:
-// each strand's root is its end nearer H, H moves to the centroid of those
-// roots, until stable. Both clusters (roots near H, tips far) are fixed
-// points, so the run is repeated from the other cluster and the partition
-// whose root set is more compact wins.
-template <typename First, typename Last>
-void root_order_without_mesh(std::size_t ns, const std::vector<char>& keep_strand,
-                             const std::vector<std::uint32_t>& kept, const First& first_kept,
-                             const Last& last_kept, std::vector<char>& reverse) {
-  std::vector<std::uint32_t> ids;
-  for (std::size_t s = 0; s < ns; ++s)
-    if (keep_strand[s] && kept[s] >= 2) ids.push_back(static_cast<std::uint32_t>(s));
-  if (ids.size() < 2) return;
-  std::vector<Vec3d> a(ids.size()), b(ids.size());
-  for (std::size_t i = 0; i < ids.size(); ++i) {
-    a[i] = first_kept(ids[i]).template cast<double>();
-    b[i] = last_kept(ids[i]).template cast<double>();
-  }
-  std::vector<char> flip(ids.size(), 0);
+// Step 1: the whole file's orientation; flip is set all 0 or all 1.
+void global_orientation(const std::vector<Vec3d>& a, const std::vector<Vec3d>& b,
+                        std::vector<char>& flip) {
+  const std::size_t n = a.size();
   auto lloyd = [&](Vec3d h) {
     for (int round = 0; round < 32; ++round) {
-      parallel_for(0, ids.size(), [&](std::size_t i) {
+      parallel_for(0, n, [&](std::size_t i) {
         flip[i] = (b[i] - h).squaredNorm() < (a[i] - h).squaredNorm();
       }, 1024);
       Vec3d next = Vec3d::Zero();
-      for (std::size_t i = 0; i < ids.size(); ++i) next += flip[i] ? b[i] : a[i];
-      next /= double(ids.size());
+      for (std::size_t i = 0; i < n; ++i) next += flip[i] ? b[i] : a[i];
+      next /= double(n);
       if (next == h) return;
       h = next;
     }
@@ -67,19 +70,91 @@ void root_order_without_mesh(std::size_t ns, const std::vector<char>& keep_stran
   // Mean distance of the chosen roots (or tips) to their centroid.
   auto spread = [&](bool roots) {
     Vec3d c = Vec3d::Zero();
-    for (std::size_t i = 0; i < ids.size(); ++i) c += (flip[i] == roots) ? b[i] : a[i];
-    c /= double(ids.size());
+    for (std::size_t i = 0; i < n; ++i) c += (flip[i] == roots) ? b[i] : a[i];
+    c /= double(n);
     double sum = 0;
-    for (std::size_t i = 0; i < ids.size(); ++i) sum += (((flip[i] == roots) ? b[i] : a[i]) - c).norm();
+    for (std::size_t i = 0; i < n; ++i) sum += (((flip[i] == roots) ? b[i] : a[i]) - c).norm();
     return std::make_pair(sum, c);
   };
   Vec3d start = Vec3d::Zero();
   for (const Vec3d& p : a) start += p;
-  lloyd(start / double(ids.size()));
+  lloyd(start / double(n));
   const auto [root_spread, root_c] = spread(true);
   const auto [tip_spread, tip_c] = spread(false);
   if (tip_spread < root_spread) lloyd(tip_c);
-  for (std::size_t i = 0; i < ids.size(); ++i) reverse[ids[i]] = flip[i];
+  const std::size_t flipped = static_cast<std::size_t>(std::count(flip.begin(), flip.end(), 1));
+  const char global = 2 * flipped > n ? 1 : 0;
+  std::fill(flip.begin(), flip.end(), global);
+}
+
+template <typename First, typename Last>
+void choose_roots(std::size_t ns, const std::vector<char>& keep_strand,
+                  const std::vector<std::uint32_t>& kept, const First& first_kept,
+                  const Last& last_kept, bool from_mesh, std::vector<char>& reverse) {
+  std::vector<std::uint32_t> ids;
+  for (std::size_t s = 0; s < ns; ++s)
+    if (keep_strand[s] && kept[s] >= 2) ids.push_back(static_cast<std::uint32_t>(s));
+  if (ids.size() < 2) return;
+  const std::size_t n = ids.size();
+  std::vector<Vec3d> a(n), b(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    a[i] = first_kept(ids[i]).template cast<double>();
+    b[i] = last_kept(ids[i]).template cast<double>();
+  }
+
+  std::vector<char> flip(n, 0);
+  if (from_mesh) {
+    for (std::size_t i = 0; i < n; ++i) flip[i] = reverse[ids[i]];
+  } else {
+    global_orientation(a, b, flip);
+  }
+
+
+  // Step 2: individual strands.
+  std::vector<Vec3f> roots(n);
+  auto collect_roots = [&] {
+    for (std::size_t i = 0; i < n; ++i) roots[i] = (flip[i] ? b[i] : a[i]).cast<float>();
+  };
+  collect_roots();
+  const std::size_t probes = std::min<std::size_t>(128, n);
+  std::vector<float> nn(probes, std::numeric_limits<float>::infinity());
+  parallel_for(0, probes, [&](std::size_t t) {
+    const std::size_t i = t * n / probes;
+    for (std::size_t j = 0; j < n; ++j)
+      if (j != i) nn[t] = std::min(nn[t], (roots[j] - roots[i]).norm());
+  }, 8);
+  std::nth_element(nn.begin(), nn.begin() + probes / 2, nn.end());
+  const float spacing = nn[probes / 2];
+  const float reach = 8.f * spacing;
+  if (reach > 0 && std::isfinite(reach)) {
+    constexpr int kNeighbors = 6;
+    std::vector<char> next(n);
+    for (int pass = 0; pass < 6; ++pass) {
+      const detail::PointGrid grid(roots, reach);
+      // Distance to the k-th nearest other root (infinite beyond `reach`):
+      // small on the scalp, large away from it, adapting to local density.
+      auto kth_distance = [&](const Vec3f& q, std::size_t self) {
+        std::array<float, kNeighbors> best;
+        best.fill(std::numeric_limits<float>::infinity());
+        grid.neighbors(q, reach, [&](std::uint32_t j, float d) {
+          if (j == self || d >= best.back()) return;
+          std::size_t k = kNeighbors - 1;
+          for (; k > 0 && best[k - 1] > d; --k) best[k] = best[k - 1];
+          best[k] = d;
+        });
+        return best.back();
+      };
+      parallel_for(0, n, [&](std::size_t i) {
+        const Vec3f root = roots[i], tip = (flip[i] ? a[i] : b[i]).cast<float>();
+        const float at_root = kth_distance(root, i), at_tip = kth_distance(tip, i);
+        next[i] = at_tip < 0.5f * at_root ? !flip[i] : flip[i];
+      }, 256);
+      if (next == flip) break;
+      flip = next;
+      collect_roots();
+    }
+  }
+  for (std::size_t i = 0; i < n; ++i) reverse[ids[i]] = flip[i];
 }
 
 }  // namespace
@@ -155,13 +230,22 @@ Strands autofix(const Strands& in, const AutofixOptions& opt, AutofixReport* rep
     if (opt.scalp) {
       parallel_for(0, ns, [&](std::size_t s) {
         if (!keep_strand[s] || kept[s] < 2) return;
+        // Clear evidence only: roots lie on the scalp, but so do many tips
+        // (hair lying on the head), so the first point must be well off the
+        // mesh (10% of the strand length) and twice as far as the last.
         const float da = opt.scalp->closest(first_kept(s)).distance;
         const float db = opt.scalp->closest(last_kept(s)).distance;
-        reverse[s] = db < da;
+        double length = 0;
+        const Vec3f* prev = nullptr;
+        for (std::uint32_t i = in.begin(s); i < in.end(s); ++i)
+          if (keep_point[i]) {
+            if (prev) length += (in.points[i] - *prev).norm();
+            prev = &in.points[i];
+          }
+        reverse[s] = da > 0.1 * length && 2.f * db < da;
       });
-    } else {
-      root_order_without_mesh(ns, keep_strand, kept, first_kept, last_kept, reverse);
     }
+    choose_roots(ns, keep_strand, kept, first_kept, last_kept, opt.scalp != nullptr, reverse);
   }
 
   // Pass 2: copy, reversing where needed, fixing attribute values.

@@ -7,17 +7,24 @@
 //    drop_short_strands is false;
 //  - attributes: arrays of the wrong size are dropped; non-finite values are
 //    zeroed, thickness clamped to >= 0, transparency and colors to [0, 1];
-//  - each strand is reordered root first (root_order = kAuto):
-//      with a scalp mesh, the root is the end nearer the mesh;
-//      without one, roots are assumed to cluster more compactly than tips
-//      (a scalp versus hair spreading away from it): Lloyd-style, each
-//      strand's root is its end nearer a centre H and H moves to the centroid
-//      of those roots until stable; both "H among the roots" and "H among the
-//      tips" are stable, so the partition whose root set has the smaller
-//      spread (mean distance to its centroid) wins. This handles any mix of
-//      reversed strands when the hair spreads out from the scalp; hairstyles
-//      whose tips gather tighter than their roots (a ponytail end) need the
-//      mesh. A single strand is never reversed.
+//  - each strand is reordered root first (root_order = kAuto). Roots lie on
+//    the scalp, but so do the tips of hair lying on the head, so a strand is
+//    reversed only on clear evidence and consistent files are left alone:
+//    1. provisional roots: with a scalp mesh, a strand's first point counts
+//       as its tip when it is farther from the mesh than 10% of the strand's
+//       length and twice as far as its last point; without a mesh, the whole
+//       file's orientation is decided (Lloyd 2-cluster split of the strand
+//       ends, the more compact cluster being the roots), so a file stored
+//       tip first is reversed as a whole;
+//    2. then, iteratively, a strand is reversed when its other end has the
+//       6th nearest other root less than half as far as its provisional root
+//       does (roots sit among roots, tips rarely).
+//    Measured on the real files in shared/data/hair: no strand of harolongo,
+//    sintel, ratboy_mohawk or Bangs_100 is reversed, with or without the
+//    head mesh. After reversing random strands on purpose: without a mesh,
+//    5% reversed -> 97-99% restored, 15% -> 96-99%, whole file -> 100% (the
+//    sparse 100-strand Bangs: whole-file only); with sintel's head mesh,
+//    5%, 30%, 50% reversed -> 99.9%, 99.3%, 98.7% restored.
 // The result passes Strands::validate() (with allow_single_point as set).
 #pragma once
 

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <random>
 
+#include "hairfab/io/mesh_io.h"
+#include "hairfab/io/strand_io.h"
 #include "hairfab/testing/testing.h"
 
 namespace hairfab {
@@ -113,6 +115,57 @@ TEST(AutofixTest, BrokenOffsetsAndBadOptionsThrow) {
   s.offsets = {};
   EXPECT_THROW(autofix(s), InvalidData);
   EXPECT_EQ(autofix(Strands{}).num_strands(), 0u);
+}
+
+}  // namespace
+}  // namespace hairfab
+
+namespace hairfab {
+namespace {
+
+// Reverses about pct% of the strands (seeded); returns how many.
+std::size_t reverse_some(Strands& s, int pct, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < s.num_strands(); ++i)
+    if (int(rng() % 100) < pct) reverse_strand(s, i), ++n;
+  return n;
+}
+
+std::size_t wrong_roots(const Strands& fixed, const Strands& good) {
+  std::size_t wrong = 0;
+  for (std::size_t i = 0; i < good.num_strands(); ++i) wrong += !(fixed.strand(i)[0] == good.strand(i)[0]);
+  return wrong;
+}
+
+TEST(AutofixTest, RealHairstylesAreLeftAloneAndRepaired) {
+  HAIRFAB_REQUIRE_SHARED_DATA("harolongo.data");
+  for (const char* name : {"harolongo.data", "sintel.tfx", "ratboy_mohawk.tfx"}) {
+    if (!std::filesystem::exists(testing::shared_data(name))) continue;
+    const Strands good = io::read_strands(testing::shared_data(name));
+    AutofixReport rep;
+    EXPECT_EQ(autofix(good, {}, &rep), good) << name;
+    EXPECT_EQ(rep.reversed_strands, 0u) << name;
+    Strands bad = good;
+    const std::size_t n = reverse_some(bad, 5, 7);
+    EXPECT_LE(wrong_roots(autofix(bad), good), n / 10) << name;  // >= 90% restored
+    Strands all = good;
+    for (std::size_t i = 0; i < all.num_strands(); ++i) reverse_strand(all, i);
+    EXPECT_EQ(autofix(all), good) << name;
+  }
+}
+
+TEST(AutofixTest, RealHeadMeshRepairsHeavyMixes) {
+  HAIRFAB_REQUIRE_SHARED_DATA("sintel.tfx");
+  HAIRFAB_REQUIRE_SHARED_DATA("sintel_head.obj");
+  const Strands good = io::read_strands(testing::shared_data("sintel.tfx"));
+  const MeshDistance head(io::read_mesh(testing::shared_data("sintel_head.obj")));
+  AutofixOptions opt;
+  opt.scalp = &head;
+  EXPECT_EQ(autofix(good, opt), good);
+  Strands bad = good;
+  const std::size_t n = reverse_some(bad, 30, 7);
+  EXPECT_LE(wrong_roots(autofix(bad, opt), good), n / 50);  // >= 98% restored
 }
 
 }  // namespace

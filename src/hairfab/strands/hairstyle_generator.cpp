@@ -54,12 +54,12 @@ void check_range(double value, double lo, double hi, const char* name) {
 
 void check_positive(double value, double hi, const char* name) {
   if (!(value > 0 && value <= hi))
-    throw InvalidArgument(name, "must be in (0, " + std::to_string(hi) + "], got " +
-                                    std::to_string(value));
+    throw InvalidArgument(
+        name, "must be in (0, " + std::to_string(hi) + "], got " + std::to_string(value));
 }
 
 Vec3f any_perpendicular(const Vec3f& t) {
-  const Vec3f axis = std::abs(t.x()) < 0.6f ? Vec3f::UnitX()
+  const Vec3f axis = std::abs(t.x()) < 0.6f   ? Vec3f::UnitX()
                      : std::abs(t.y()) < 0.6f ? Vec3f::UnitY()
                                               : Vec3f::UnitZ();
   return (axis - axis.dot(t) * t).normalized();
@@ -77,14 +77,16 @@ float smoothstep(float edge, float x) {
 class Clearance {
  public:
   Clearance(const HeadModel& head, float margin)
-      : head_(head), exact_(head.is_exact_distance()), margin_(margin),
+      : head_(head),
+        exact_(head.is_exact_distance()),
+        margin_(margin),
         target_(std::max(margin, kMinClearance)) {}
 
   void reset(float distance) { bound_ = distance; }
 
   struct Result {
     bool projected = false;
-    bool failed = false;     // still inside after projecting (broken distance field)
+    bool failed = false;  // still inside after projecting (broken distance field)
     Vec3f gradient = Vec3f::Zero();
   };
 
@@ -219,8 +221,10 @@ void add_waves_and_curls(std::span<Vec3f> pts, const StyleParameters& sp, Rng& r
       if (!tk.isZero()) {
         // Parallel transport by projection (adequate for smooth centrelines).
         Vec3f m = nrm - nrm.dot(tk) * tk;
-        if (m.norm() > 1e-6f) nrm = m.normalized();
-        else nrm = any_perpendicular(tk);
+        if (m.norm() > 1e-6f)
+          nrm = m.normalized();
+        else
+          nrm = any_perpendicular(tk);
         t = tk;
       }
     }
@@ -272,7 +276,8 @@ class GuideIndex {
     cell_ = std::max(cell_, extent.maxCoeff() / 256.f);
     for (int a = 0; a < 3; ++a)
       dims_[a] = std::max(1, static_cast<int>(std::ceil(extent[a] / cell_)));
-    std::vector<std::uint32_t> count(static_cast<std::size_t>(dims_[0]) * dims_[1] * dims_[2] + 1, 0);
+    std::vector<std::uint32_t> count(static_cast<std::size_t>(dims_[0]) * dims_[1] * dims_[2] + 1,
+                                     0);
     for (const auto& g : guides) ++count[cell_index(cell_of(g.position)) + 1];
     for (std::size_t c = 1; c < count.size(); ++c) count[c] += count[c - 1];
     start_ = count;
@@ -329,29 +334,22 @@ class GuideIndex {
   std::vector<std::uint32_t> start_, items_;
 };
 
-TriMesh to_centimetres(const TriMesh& mesh) {
-  TriMesh m;
-  const float scale = mesh.unit == LengthUnit::kUnknown
-                          ? 1.f
-                          : static_cast<float>(unit_scale(mesh.unit, LengthUnit::kCentimeter));
-  m.positions.reserve(mesh.positions.size());
-  for (const Vec3f& p : mesh.positions) m.positions.push_back(scale * p);
-  m.faces = mesh.faces;
-  m.unit = LengthUnit::kCentimeter;
-  return m;
-}
-
 }  // namespace
 
 // --- styles and options ---------------------------------------------------------
 
 std::string_view hair_style_name(HairStyle style) {
   switch (style) {
-    case HairStyle::kStraight: return "straight";
-    case HairStyle::kWavy: return "wavy";
-    case HairStyle::kCurly: return "curly";
-    case HairStyle::kLong: return "long";
-    case HairStyle::kShort: return "short";
+    case HairStyle::kStraight:
+      return "straight";
+    case HairStyle::kWavy:
+      return "wavy";
+    case HairStyle::kCurly:
+      return "curly";
+    case HairStyle::kLong:
+      return "long";
+    case HairStyle::kShort:
+      return "short";
   }
   return "straight";
 }
@@ -362,12 +360,15 @@ std::optional<HairStyle> parse_hair_style(std::string_view name) {
   return std::nullopt;
 }
 
-std::span<const HairStyle> all_hair_styles() { return kStyles; }
+std::span<const HairStyle> all_hair_styles() {
+  return kStyles;
+}
 
 StyleParameters style_preset(HairStyle style) {
   StyleParameters p;  // straight
   switch (style) {
-    case HairStyle::kStraight: break;
+    case HairStyle::kStraight:
+      break;
     case HairStyle::kWavy:
       p.length = 28.f;
       p.wave_amplitude = 0.8f;
@@ -442,96 +443,6 @@ void HairstyleOptions::validate() const {
   check_range(color_variation, 0, 1, "color_variation");
 }
 
-// --- MeshHead -------------------------------------------------------------------
-
-void MeshHeadOptions::validate() const {
-  check_range(scalp_min_height, 0, 1, "scalp_min_height");
-  check_range(face_front, -1, 1, "face_front");
-  check_range(forehead_height, 0, 1, "forehead_height");
-  check_range(min_normal_y, -1, 1, "min_normal_y");
-}
-
-MeshHead::MeshHead(const TriMesh& mesh, const MeshHeadOptions& options)
-    : mesh_(to_centimetres(mesh)), distance_(mesh_) {
-  options.validate();
-  mesh_.compute_vertex_normals();
-  const auto [lo, hi] = mesh_.bounds();
-  const float height = std::max(hi.y() - lo.y(), 1e-20f);
-  const float half_depth = std::max(0.5f * (hi.z() - lo.z()), 1e-20f);
-  const float centre_z = 0.5f * (lo.z() + hi.z());
-  scalp_face_.assign(mesh_.num_faces(), 0);
-  std::vector<std::uint32_t> scalp;
-  for (std::size_t f = 0; f < mesh_.num_faces(); ++f) {
-    const Face& t = mesh_.faces[f];
-    const Vec3f c = (mesh_.positions[t[0]] + mesh_.positions[t[1]] + mesh_.positions[t[2]]) / 3.f;
-    const Vec3f n = mesh_.face_normal(f);
-    if (!(n.norm() > 0)) continue;
-    const float y = (c.y() - lo.y()) / height, z = (c.z() - centre_z) / half_depth;
-    const bool face_region = z > options.face_front && y < options.forehead_height;
-    if (y >= options.scalp_min_height && n.normalized().y() >= options.min_normal_y &&
-        !face_region) {
-      scalp_face_[f] = 1;
-      scalp.push_back(static_cast<std::uint32_t>(f));
-    }
-  }
-  sampler_ = TriangleAreaSampler(mesh_.positions, mesh_.faces, scalp);
-  if (sampler_.empty())
-    throw InvalidArgument("scalp_min_height",
-                          "no face of the head mesh is scalp under the heuristic (is +y up?)");
-  uv_centre_ = Vec3f(0.5f * (lo.x() + hi.x()), lo.y() + options.scalp_min_height * height, centre_z);
-  uv_half_extent_ = Vec3f(std::max(0.5f * (hi.x() - lo.x()), 1e-20f),
-                          std::max((1.f - options.scalp_min_height) * height, 1e-20f), half_depth);
-}
-
-float MeshHead::signed_distance(const Vec3f& p) const { return distance_.signed_distance(p); }
-
-float MeshHead::signed_distance(const Vec3f& p, Vec3f& gradient_out) const {
-  // As MeshDistance::signed_distance, from the same closest-point query.
-  const MeshDistance::Closest c = distance_.closest(p);
-  const Vec3f v = p - c.point;
-  const float sign = v.dot(c.normal) < 0 ? -1.f : 1.f;
-  gradient_out = c.distance > 1e-6f ? Vec3f(sign * v / c.distance) : c.normal;
-  if (!gradient_out.allFinite() || gradient_out.isZero()) gradient_out = Vec3f::UnitY();
-  return sign * c.distance;
-}
-
-Vec3f MeshHead::gradient(const Vec3f& p) const {
-  Vec3f g;
-  signed_distance(p, g);
-  return g;
-}
-
-bool MeshHead::in_scalp(const Vec3f& p) const {
-  const MeshDistance::Closest c = distance_.closest(p);
-  return c.face < scalp_face_.size() && scalp_face_[c.face] != 0;
-}
-
-std::vector<ScalpSample> MeshHead::sample_scalp(std::size_t count, std::uint64_t seed) const {
-  std::vector<ScalpSample> out(count);
-  parallel_for(0, count, [&](std::size_t i) {
-    Rng rng = Rng::for_item(seed, i);
-    TriangleAreaSampler::Sample s;
-    Vec3f p = Vec3f::Zero();
-    // Points pushed out near a concave edge may have a non-scalp face as
-    // their closest: those are redrawn (rare, keeps the density uniform).
-    for (int attempt = 0; attempt < 64; ++attempt) {
-      s = attempt == 0 ? sampler_.stratified(i, count, rng) : sampler_.uniform(rng);
-      p = push_outside(*this, s.point);
-      if (in_scalp(p)) break;
-    }
-    const Face& t = mesh_.faces[s.face];
-    Vec3f n = s.barycentric[0] * mesh_.normals[t[0]] + s.barycentric[1] * mesh_.normals[t[1]] +
-              s.barycentric[2] * mesh_.normals[t[2]];
-    const Vec3f fn = mesh_.face_normal(s.face).normalized();
-    n = n.norm() > 1e-6f && n.dot(fn) > 0 ? Vec3f(n.normalized()) : fn;
-    ScalpSample& r = out[i];
-    r.position = p;
-    r.normal = n;
-    r.uv = scalp_uv((p - uv_centre_).cwiseQuotient(uv_half_extent_).normalized());
-  }, 256);
-  return out;
-}
-
 // --- generation -----------------------------------------------------------------
 
 Strands generate_hairstyle(const HairstyleOptions& options, const HeadModel& head) {
@@ -545,14 +456,17 @@ Strands generate_hairstyle(const HairstyleOptions& options, const HeadModel& hea
   const std::vector<ScalpSample> guide_roots =
       head.sample_scalp(num_guides, options.seed ^ kGuideRootSalt);
   std::vector<Vec3f> guides(num_guides * n);
-  parallel_for(0, num_guides, [&](std::size_t c) {
-    Rng rng = Rng::for_item(options.seed ^ kGuideSalt, c);
-    const float length =
-        sp.length * (1.f + options.length_variation * static_cast<float>(rng.uniform(-1.0, 1.0)));
-    std::span<Vec3f> g(guides.data() + c * n, n);
-    grow_centreline(head, guide_roots[c], length, gp, rng, g);
-    add_waves_and_curls(g, sp, rng);
-  }, 8);
+  parallel_for(
+      0, num_guides,
+      [&](std::size_t c) {
+        Rng rng = Rng::for_item(options.seed ^ kGuideSalt, c);
+        const float length = sp.length * (1.f + options.length_variation *
+                                                    static_cast<float>(rng.uniform(-1.0, 1.0)));
+        std::span<Vec3f> g(guides.data() + c * n, n);
+        grow_centreline(head, guide_roots[c], length, gp, rng, g);
+        add_waves_and_curls(g, sp, rng);
+      },
+      8);
   std::optional<GuideIndex> guide_index;
   if (num_guides > 0) guide_index.emplace(guide_roots);
 
@@ -571,42 +485,45 @@ Strands generate_hairstyle(const HairstyleOptions& options, const HeadModel& hea
   // Clump pull by point index: 0 at the root, sp.clumping at the tip.
   std::vector<float> clump_weight(n);
   for (std::size_t k = 0; k < n; ++k)
-    clump_weight[k] = sp.clumping * std::pow(static_cast<float>(k) / static_cast<float>(n - 1),
-                                             kClumpExponent);
+    clump_weight[k] =
+        sp.clumping * std::pow(static_cast<float>(k) / static_cast<float>(n - 1), kClumpExponent);
 
   Progress progress("generate", count);
-  parallel_for(0, count, [&](std::size_t s) {
-    Rng rng = Rng::for_item(options.seed, s);
-    const float length =
-        sp.length * (1.f + options.length_variation * static_cast<float>(rng.uniform(-1.0, 1.0)));
-    std::span<Vec3f> pts(out.points.data() + s * n, n);
-    grow_centreline(head, roots[s], length, gp, rng, pts);
-    add_waves_and_curls(pts, sp, rng);
-    if (guide_index) {
-      const Vec3f* g = guides.data() + guide_index->nearest(roots[s].position) * n;
-      for (std::size_t k = 1; k < n; ++k) pts[k] += clump_weight[k] * (g[k] - pts[k]);
-    }
-    if (sp.frizz > 0) {
-      // Uniform per axis in [-frizz, frizz]: RMS length of the jitter = frizz.
-      float arc = 0;
-      for (std::size_t k = 1; k < n; ++k) {
-        arc += length / static_cast<float>(n - 1);
-        const Vec3f jitter(static_cast<float>(rng.uniform(-1.0, 1.0)),
-                           static_cast<float>(rng.uniform(-1.0, 1.0)),
-                           static_cast<float>(rng.uniform(-1.0, 1.0)));
-        pts[k] += sp.frizz * smoothstep(kStyleRamp, arc) * jitter;
-      }
-    }
-    resolve_collisions(head, options.head_margin, pts);
-    if (options.color) {
-      const float f =
-          1.f + options.color_variation * static_cast<float>(rng.uniform(-1.0, 1.0));
-      const Vec3f c = (*options.color * f).cwiseMax(0.f).cwiseMin(1.f);
-      std::fill(out.colors.begin() + s * n, out.colors.begin() + (s + 1) * n, c);
-    }
-    out.root_uv[s] = roots[s].uv;
-    progress.advance();
-  }, 16);
+  parallel_for(
+      0, count,
+      [&](std::size_t s) {
+        Rng rng = Rng::for_item(options.seed, s);
+        const float length = sp.length * (1.f + options.length_variation *
+                                                    static_cast<float>(rng.uniform(-1.0, 1.0)));
+        std::span<Vec3f> pts(out.points.data() + s * n, n);
+        grow_centreline(head, roots[s], length, gp, rng, pts);
+        add_waves_and_curls(pts, sp, rng);
+        if (guide_index) {
+          const Vec3f* g = guides.data() + guide_index->nearest(roots[s].position) * n;
+          for (std::size_t k = 1; k < n; ++k) pts[k] += clump_weight[k] * (g[k] - pts[k]);
+        }
+        if (sp.frizz > 0) {
+          // Uniform per axis in [-frizz, frizz]: RMS length of the jitter = frizz.
+          float arc = 0;
+          for (std::size_t k = 1; k < n; ++k) {
+            arc += length / static_cast<float>(n - 1);
+            const Vec3f jitter(static_cast<float>(rng.uniform(-1.0, 1.0)),
+                               static_cast<float>(rng.uniform(-1.0, 1.0)),
+                               static_cast<float>(rng.uniform(-1.0, 1.0)));
+            pts[k] += sp.frizz * smoothstep(kStyleRamp, arc) * jitter;
+          }
+        }
+        resolve_collisions(head, options.head_margin, pts);
+        if (options.color) {
+          const float f =
+              1.f + options.color_variation * static_cast<float>(rng.uniform(-1.0, 1.0));
+          const Vec3f c = (*options.color * f).cwiseMax(0.f).cwiseMin(1.f);
+          std::fill(out.colors.begin() + s * n, out.colors.begin() + (s + 1) * n, c);
+        }
+        out.root_uv[s] = roots[s].uv;
+        progress.advance();
+      },
+      16);
   progress.finish();
   return out;
 }

@@ -7,9 +7,9 @@
 //     towards a combing direction (the scalp tangent nearest to back and a
 //     little down: over the crown from the forehead, back along the sides,
 //     down at the nape, so the face stays free) and bends towards gravity
-//     (-y) with a
-//     stiffness that is high at the root and falls off within ~1 cm
-//     (d(dir)/ds = gravity / 2.5 cm * (1 - exp(-s / 1 cm)) * (down - (down.dir) dir)).
+//     (-y) with a stiffness that is high at the root and falls off within
+//     ~1 cm: d(dir)/ds = G(s) (down - (down.dir) dir) with
+//     G(s) = gravity / 2.5 cm * (1 - exp(-s / 1 cm)).
 //     Whenever a point comes closer to the head than head_margin it is
 //     projected back out along the distance gradient and the direction is
 //     made tangent to the head, so hair drapes over the head.
@@ -37,7 +37,7 @@
 
 #include "hairfab/core/strands.h"
 #include "hairfab/core/trimesh.h"
-#include "hairfab/geometry/mesh_distance.h"
+#include "hairfab/geometry/mesh_head.h"
 #include "hairfab/geometry/parametric_head.h"
 
 namespace hairfab {
@@ -53,14 +53,14 @@ std::span<const HairStyle> all_hair_styles();
 
 // The parameters a style sets (all lengths in cm).
 struct StyleParameters {
-  float length = 22.f;          // centreline arc length of a strand, cm
-  float gravity = 0.9f;         // 0 = strands keep growing along the scalp normal, 1 = full droop
-  float wave_amplitude = 0.f;   // wave offset amplitude, cm
-  float wave_length = 6.f;      // wave period along the strand, cm
-  float curl_radius = 0.f;      // helix radius, cm
-  float curl_frequency = 0.f;   // helix turns per 10 cm of strand
-  float frizz = 0.02f;          // RMS length of the per-point jitter, cm
-  float clumping = 0.3f;        // pull towards the clump guide at the tip, 0..1
+  float length = 22.f;         // centreline arc length of a strand, cm
+  float gravity = 0.9f;        // 0 = strands keep growing along the scalp normal, 1 = full droop
+  float wave_amplitude = 0.f;  // wave offset amplitude, cm
+  float wave_length = 6.f;     // wave period along the strand, cm
+  float curl_radius = 0.f;     // helix radius, cm
+  float curl_frequency = 0.f;  // helix turns per 10 cm of strand
+  float frizz = 0.02f;         // RMS length of the per-point jitter, cm
+  float clumping = 0.3f;       // pull towards the clump guide at the tip, 0..1
 };
 
 // Preset values: straight 22 cm; wavy 28 cm with 0.8 cm waves of 6 cm;
@@ -71,8 +71,9 @@ StyleParameters style_preset(HairStyle style);
 struct HairstyleOptions {
   HairStyle style = HairStyle::kStraight;  // preset for the unset style fields below
   std::size_t count = 10000;               // number of strands, [1, 2'000'000]
-  std::size_t points_per_strand = 64;      // points per strand, [2, 10'000]; count * points <= 50'000'000
-  std::uint64_t seed = 1;                  // same seed -> bit-identical output
+  // Points per strand, [2, 10'000]; count * points_per_strand <= 50'000'000.
+  std::size_t points_per_strand = 64;
+  std::uint64_t seed = 1;  // same seed -> bit-identical output
 
   // Style fields; unset ones take the style's preset (style_preset).
   std::optional<float> length;          // strand centreline length, cm, (0, 1000]
@@ -84,13 +85,16 @@ struct HairstyleOptions {
   std::optional<float> frizz;           // cm, [0, 5]
   std::optional<float> clumping;        // [0, 1]
 
-  float length_variation = 0.15f;       // strand lengths uniform in length * (1 -+ v), [0, 0.95]
-  std::size_t num_clumps = 300;         // clump guide strands (at most count), [1, 100'000]
-  float head_margin = 0.1f;             // clearance of non-root points from the head, cm, [0, 5]
-  float root_tilt = 2.5f;               // tangent/normal ratio of the initial direction (combing back), [0, 10]
-  float thickness = 0.008f;             // fibre diameter written to Strands::thickness, cm, (0, 1]
-  std::optional<Vec3f> color = Vec3f(0.13f, 0.055f, 0.018f);  // linear RGB in [0, 1] (a medium brown); nullopt: no colors
-  float color_variation = 0.15f;        // per-strand relative brightness variation, [0, 1]
+  float length_variation = 0.15f;  // strand lengths uniform in length * (1 -+ v), [0, 0.95]
+  std::size_t num_clumps = 300;    // clump guide strands (at most count), [1, 100'000]
+  float head_margin = 0.1f;        // clearance of non-root points from the head, cm, [0, 5]
+  // Tangent/normal ratio of the initial direction (combing back), [0, 10].
+  float root_tilt = 2.5f;
+  float thickness = 0.008f;  // fibre diameter written to Strands::thickness, cm, (0, 1]
+  // Linear RGB in [0, 1] written to Strands::colors (a medium brown);
+  // nullopt: no colors.
+  std::optional<Vec3f> color = Vec3f(0.13f, 0.055f, 0.018f);
+  float color_variation = 0.15f;  // per-strand relative brightness variation, [0, 1]
 
   // The style parameters in force: the preset of `style` overridden by the
   // fields that are set.
@@ -99,61 +103,13 @@ struct HairstyleOptions {
   void validate() const;
 };
 
-// Scalp heuristic for a head given as a mesh, in fractions of the mesh's
-// bounding box (height H = max.y - min.y, half depth D = (max.z - min.z) / 2,
-// front = +z): a face is scalp when its centroid is at least
-// scalp_min_height * H above the bottom, its normal is not pointing down
-// (n.y >= min_normal_y), and it is not in the face region, which is the part
-// more than face_front * D in front of the box centre and below
-// forehead_height * H.
-struct MeshHeadOptions {
-  float scalp_min_height = 0.55f;  // [0, 1]
-  float face_front = 0.25f;        // [-1, 1]
-  float forehead_height = 0.78f;   // [0, 1]
-  float min_normal_y = -0.3f;      // [-1, 1]
-
-  void validate() const;
-};
-
-// A head given as a closed, outward-oriented triangle mesh: distances by
-// MeshDistance, scalp by the MeshHeadOptions heuristic. Positions are
-// converted to centimetres from mesh.unit (kUnknown counts as cm). Roots are
-// stratified by area over the scalp faces, with normals interpolated from
-// area-weighted vertex normals; uv is scalp_uv of the direction from the box
-// centre at scalp height, normalised by the box's half extents.
-class MeshHead final : public HeadModel {
- public:
-  // Throws InvalidData when the mesh is invalid or has no face, and
-  // InvalidArgument when the heuristic leaves no scalp face.
-  explicit MeshHead(const TriMesh& mesh, const MeshHeadOptions& options = {});
-
-  float signed_distance(const Vec3f& p) const override;
-  Vec3f gradient(const Vec3f& p) const override;
-  float signed_distance(const Vec3f& p, Vec3f& gradient_out) const override;
-  bool is_exact_distance() const override { return true; }
-  // Whether the face closest to p is a scalp face.
-  bool in_scalp(const Vec3f& p) const override;
-  std::vector<ScalpSample> sample_scalp(std::size_t count, std::uint64_t seed) const override;
-
-  // The mesh in centimetres.
-  const TriMesh& mesh() const { return mesh_; }
-  const std::vector<std::uint8_t>& scalp_faces() const { return scalp_face_; }  // #F, 1 = scalp
-  double scalp_area() const { return sampler_.total_area(); }
-
- private:
-  TriMesh mesh_;
-  MeshDistance distance_;
-  std::vector<std::uint8_t> scalp_face_;
-  TriangleAreaSampler sampler_;
-  Vec3f uv_centre_ = Vec3f::Zero(), uv_half_extent_ = Vec3f::Ones();
-};
-
 // Grows a hairstyle on `head`. Returns count strands of points_per_strand
 // points each (root first), unit cm, with thickness (#P), colors (#P, when
 // options.color is set) and root_uv (#S). Throws InvalidArgument on bad
 // options.
 Strands generate_hairstyle(const HairstyleOptions& options, const HeadModel& head);
-// The same on a head mesh (see MeshHead).
+// The same on a head mesh (see MeshHead; throws InvalidData for an invalid
+// or empty mesh and InvalidArgument when it has no scalp face).
 Strands generate_hairstyle(const HairstyleOptions& options, const TriMesh& head,
                            const MeshHeadOptions& head_options = {});
 

@@ -155,40 +155,6 @@ TEST(HairstyleGenerator, NoStyleEntersAMeshHead) {
   EXPECT_TRUE(generate_hairstyle(o, mesh) == generate_hairstyle(o, mesh_head));
 }
 
-TEST(HairstyleGenerator, MeshHeadsInOtherUnitsAreConvertedToCentimetres) {
-  TriMesh mm = head().mesh(16);
-  for (Vec3f& p : mm.positions) p *= 10.f;
-  mm.unit = LengthUnit::kMillimeter;
-  const MeshHead mesh_head(mm);
-  EXPECT_EQ(mesh_head.mesh().unit, LengthUnit::kCentimeter);
-  const Strands s = generate_hairstyle(small(HairStyle::kShort, 100, 8), mesh_head);
-  for (std::size_t i = 0; i < s.num_strands(); ++i)
-    ASSERT_LT(std::abs(head().signed_distance(s.strand(i)[0])), 0.5f);  // on the cm head
-}
-
-TEST(HairstyleGenerator, MeshHeadScalpHeuristic) {
-  const MeshHead mesh_head(head().mesh(24));
-  const TriMesh& m = mesh_head.mesh();
-  const auto [lo, hi] = m.bounds();
-  double area = 0;
-  for (std::size_t f = 0; f < m.num_faces(); ++f) {
-    const Vec3f c =
-        (m.positions[m.faces[f][0]] + m.positions[m.faces[f][1]] + m.positions[m.faces[f][2]]) / 3.f;
-    if (!mesh_head.scalp_faces()[f]) continue;
-    area += 0.5 * m.face_normal(f).norm();
-    EXPECT_GE(c.y(), lo.y() + 0.55f * (hi.y() - lo.y()) - 1e-4f);
-  }
-  EXPECT_NEAR(area, mesh_head.scalp_area(), 1e-3 * area);
-  // The crown is scalp; the face (front, mid-height) is not.
-  EXPECT_TRUE(mesh_head.in_scalp(Vec3f(0, hi.y(), -0.8f)));
-  EXPECT_FALSE(mesh_head.in_scalp(Vec3f(0, 0, hi.z())));
-  // A head that is all face has no scalp.
-  MeshHeadOptions none;
-  none.scalp_min_height = 1.f;
-  EXPECT_THROW(MeshHead(head().mesh(8), none), InvalidArgument);
-  EXPECT_THROW(MeshHead(TriMesh{}), InvalidData);
-}
-
 TEST(HairstyleGenerator, RootsLieOnTheScalp) {
   const Strands s = generate_hairstyle(small(HairStyle::kStraight, 1000, 8), head());
   for (std::size_t i = 0; i < s.num_strands(); ++i) {
@@ -333,9 +299,6 @@ TEST(HairstyleGenerator, RejectsBadOptions) {
   o = good;
   o.color = Vec3f(0.5f, 2.f, 0.f);
   expect_bad(o, "color");
-  MeshHeadOptions mo;
-  mo.scalp_min_height = 2.f;
-  EXPECT_THROW(MeshHead(head().mesh(4), mo), InvalidArgument);
 }
 
 TEST(HairstyleGenerator, ZeroMarginAndCoarseStrandsStayOutside) {

@@ -71,10 +71,20 @@ StrandCount process_strand(std::span<P> pts, const MeshDistance& head,
         ++c.margin;
       }
       if constexpr (fix) {
-        for (int it = 0; it < opt.max_iterations && sd < opt.margin; ++it) {
-          p = q.point + (opt.margin + push_eps * float(it + 1)) * q.normal;
+        // First onto the surface and out along its normal; if another part
+        // of the surface then claims the point (concave creases, open or
+        // self-intersecting meshes), step on along the new normal by the
+        // remaining deficit, doubling the step each time.
+        p = q.point + (opt.margin + push_eps) * q.normal;
+        q = head.closest(p);
+        sd = (p - q.point).dot(q.normal) < 0 ? -q.distance : q.distance;
+        float extra = push_eps;
+        for (int it = 1; it < opt.max_iterations && sd < opt.margin; ++it) {
+          extra *= 2.f;
+          p += (opt.margin - sd + extra) * q.normal;
           q = head.closest(p);
           sd = (p - q.point).dot(q.normal) < 0 ? -q.distance : q.distance;
+          extra = std::max(extra, opt.margin - sd);
         }
         ++c.moved;
       }

@@ -22,7 +22,7 @@ struct PenetrationOptions {
   float margin = 0;            // clearance in mesh units, >= 0: closer points count (and are pushed to it)
   bool skip_root = true;       // ignore the first point of each strand (roots sit on the scalp)
   double strand_fraction = 0;  // a strand is affected when more than this share of its tested points penetrate, in [0, 1)
-  int max_iterations = 4;      // push-out: re-test and push again at most this often, in [1, 100]
+  int max_iterations = 8;      // push-out: re-test and push again at most this often, in [1, 100]
 
   void validate() const;
 };
@@ -41,9 +41,10 @@ struct PenetrationReport {
 PenetrationReport find_penetrations(const Strands& strands, const MeshDistance& head,
                                     const PenetrationOptions& options = {});
 
-// Moves every penetrating point to closest surface point + (margin + a tiny
-// epsilon) along the surface pseudo-normal, repeating up to max_iterations
-// times where concave regions need it. Returns the report of the input
+// Moves every penetrating point to its closest surface point + (margin + a
+// tiny epsilon) along the surface pseudo-normal; where another part of the
+// surface then claims it (concave creases), it steps on along the new
+// normal, up to max_iterations tests in all. Returns the report of the input
 // state with num_points_moved filled. Needs a closed, oriented head mesh for
 // meaningful signs.
 PenetrationReport push_out_penetrations(Strands& strands, const MeshDistance& head,

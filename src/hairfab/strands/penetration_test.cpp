@@ -5,6 +5,8 @@
 #include <chrono>
 #include <cmath>
 
+#include "hairfab/io/mesh_io.h"
+#include "hairfab/io/strand_io.h"
 #include "hairfab/testing/testing.h"
 
 namespace hairfab {
@@ -155,6 +157,20 @@ TEST(PenetrationTest, LargeInputIsFast) {
     std::printf("find_penetrations 10k x 100 vs %zu faces (margin %g): %.1f ms, %zu inside\n",
                 md.num_faces(), opt.margin, ms, r.num_points_inside);
   }
+}
+
+TEST(PenetrationTest, RealHairAndHead) {
+  HAIRFAB_REQUIRE_SHARED_DATA("sintel.tfx");
+  HAIRFAB_REQUIRE_SHARED_DATA("sintel_head.obj");
+  Strands hair = io::read_strands(testing::shared_data("sintel.tfx"));
+  const MeshDistance head(io::read_mesh(testing::shared_data("sintel_head.obj")));
+  const PenetrationReport r = find_penetrations(hair, head);
+  EXPECT_EQ(r.num_points_tested, hair.num_points() - hair.num_strands());
+  EXPECT_GT(r.num_points_inside, 0u);  // hair lies on the head; some points dip below it
+  EXPECT_LT(r.num_points_inside, r.num_points_tested / 20);
+  const PenetrationReport moved = push_out_penetrations(hair, head, {.margin = 1e-4f});
+  EXPECT_EQ(moved.num_points_moved, moved.num_points_inside + moved.num_points_within_margin);
+  EXPECT_EQ(find_penetrations(hair, head).num_points_inside, 0u);
 }
 
 }  // namespace

@@ -7,9 +7,10 @@
 //    smoothing without shrinkage", the lambda step). A free tip moves to
 //    reduce its one-sided second difference p_n - 2 p_{n-1} + p_{n-2}.
 //  - kGaussian: `iterations` convolutions with a Gaussian of std dev `sigma`
-//    in arc length (truncated at 3 sigma). Fixed ends use an odd reflection
-//    of the strand about the end point (which keeps that point and the
-//    straight-line trend); a free tip uses the renormalised one-sided kernel.
+//    in arc length (shifted to vanish at 3 sigma, where it is cut). Fixed
+//    ends use an odd reflection of the strand about the end point (which
+//    keeps that point and the straight-line trend); a free tip uses the
+//    renormalised one-sided kernel. Cost grows with sigma / segment length.
 //
 // Laplacian smoothing shrinks curves; preserve_segment_lengths restores each
 // segment's original length along its smoothed direction, from the root out.

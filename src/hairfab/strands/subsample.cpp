@@ -6,6 +6,7 @@
 #include <numeric>
 #include <string>
 
+#include "hairfab/strands/point_grid.h"
 #include "hairfab/util/error.h"
 #include "hairfab/util/parallel.h"
 #include "hairfab/util/rng.h"
@@ -62,60 +63,6 @@ std::vector<std::uint32_t> farthest_points(const std::vector<Vec3f>& p, std::siz
   return out;
 }
 
-// Uniform grid over points with exact cell keys (21 bits per axis).
-class Grid {
- public:
-  Grid(const std::vector<Vec3f>& p, float cell) : p_(p) {
-    lo_ = Vec3f::Constant(std::numeric_limits<float>::max());
-    Vec3f hi = -lo_;
-    for (const Vec3f& q : p) lo_ = lo_.cwiseMin(q), hi = hi.cwiseMax(q);
-    const float extent = (hi - lo_).maxCoeff();
-    cell_ = std::max(cell, extent / float(1 << 20));
-    if (!(cell_ > 0)) cell_ = 1;
-    entries_.resize(p.size());
-    for (std::size_t i = 0; i < p.size(); ++i) entries_[i] = {key(coords(p[i])), std::uint32_t(i)};
-    std::sort(entries_.begin(), entries_.end());
-  }
-  // Calls f(j, distance) for every point j != i closer than r (r <= cell).
-  template <typename F>
-  void neighbors(std::uint32_t i, float r, const F& f) const {
-    const Eigen::Vector3i c = coords(p_[i]);
-    const float r2 = r * r;
-    // z is the lowest key field, so the three cells (x, y, z-1..z+1) form
-    // one contiguous key range: 9 searches instead of 27.
-    for (int dx = -1; dx <= 1; ++dx)
-      for (int dy = -1; dy <= 1; ++dy) {
-        const int x = c.x() + dx, y = c.y() + dy;
-        if (x < 0 || y < 0 || x >= (1 << 21) || y >= (1 << 21)) continue;
-        const std::uint64_t k0 = key({x, y, std::max(c.z() - 1, 0)});
-        const std::uint64_t k1 = key({x, y, std::min(c.z() + 1, (1 << 21) - 1)});
-        auto it = std::lower_bound(entries_.begin(), entries_.end(), Entry{k0, 0});
-        for (; it != entries_.end() && it->key <= k1; ++it) {
-          if (it->index == i) continue;
-          const float d2 = (p_[it->index] - p_[i]).squaredNorm();
-          if (d2 < r2) f(it->index, std::sqrt(d2));
-        }
-      }
-  }
-
- private:
-  struct Entry {
-    std::uint64_t key;
-    std::uint32_t index;
-    bool operator<(const Entry& o) const { return key != o.key ? key < o.key : index < o.index; }
-  };
-  Eigen::Vector3i coords(const Vec3f& q) const {
-    return ((q - lo_) / cell_).array().floor().cast<int>().cwiseMax(0).cwiseMin((1 << 21) - 1);
-  }
-  static std::uint64_t key(const Eigen::Vector3i& c) {
-    return std::uint64_t(c.x()) << 42 | std::uint64_t(c.y()) << 21 | std::uint64_t(c.z());
-  }
-  const std::vector<Vec3f>& p_;
-  Vec3f lo_;
-  float cell_ = 1;
-  std::vector<Entry> entries_;
-};
-
 // Yuksel 2015 weighted sample elimination down to m points.
 std::vector<std::uint32_t> sample_elimination(const std::vector<Vec3f>& p, std::size_t m,
                                               std::uint64_t seed) {
@@ -137,7 +84,7 @@ std::vector<std::uint32_t> sample_elimination(const std::vector<Vec3f>& p, std::
   const float R = kth[probes / 2];
   if (!(R > 0) || !std::isfinite(R)) return random_subset(n, m, seed);
 
-  const Grid grid(p, R);
+  const detail::PointGrid grid(p, R);
   auto weight = [R](float d) {
     const float y = 1.f - d / R, y2 = y * y, y4 = y2 * y2;
     return y4 * y4;  // (1 - d / R)^8, Yuksel's alpha = 8
@@ -145,7 +92,9 @@ std::vector<std::uint32_t> sample_elimination(const std::vector<Vec3f>& p, std::
   std::vector<double> w(n, 0.0);
   parallel_for(0, n, [&](std::size_t i) {
     double sum = 0;
-    grid.neighbors(static_cast<std::uint32_t>(i), R, [&](std::uint32_t, float d) { sum += weight(d); });
+    grid.neighbors(p[i], R, [&](std::uint32_t j, float d) {
+      if (j != i) sum += weight(d);
+    });
     w[i] = sum;
   });
   // Tie breaks from the seed keep equal-weight choices deterministic but unbiased.
@@ -179,8 +128,8 @@ std::vector<std::uint32_t> sample_elimination(const std::vector<Vec3f>& p, std::
     pos[heap[0]] = 0;
     heap.pop_back();
     if (!heap.empty()) sift_down(0);
-    grid.neighbors(top, R, [&](std::uint32_t j, float d) {
-      if (!alive[j]) return;
+    grid.neighbors(p[top], R, [&](std::uint32_t j, float d) {
+      if (!alive[j]) return;  // includes top itself
       w[j] -= weight(d);
       sift_down(pos[j]);  // weight decreased: only moves down
     });

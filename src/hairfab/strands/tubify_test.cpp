@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "hairfab/core/mesh_topology.h"
+#include "hairfab/io/strand_io.h"
 #include "hairfab/testing/testing.h"
 
 namespace hairfab {
@@ -97,6 +98,20 @@ TEST(TubifyTest, BadOptionsThrow) {
   EXPECT_THROW(tubify(s, {.radius = -1}), InvalidArgument);
   EXPECT_THROW(tubify(s, {.radius = NAN}), InvalidArgument);
   EXPECT_EQ(tubify(Strands{}, {.radius = 1}).num_vertices(), 0u);
+}
+
+TEST(TubifyTest, RealHairGivesClosedManifoldTubes) {
+  HAIRFAB_REQUIRE_SHARED_DATA("Bangs_100.bin");
+  const Strands hair = io::read_strands(testing::shared_data("Bangs_100.bin"));  // mm
+  const TriMesh m = tubify(hair, {.sides = 8, .radius = 0.2f});
+  EXPECT_EQ(m.num_vertices(), hair.num_points() * 8 + 2 * hair.num_strands());
+  EXPECT_EQ(m.unit, LengthUnit::kMillimeter);
+  const MeshTopology topo(m);
+  EXPECT_TRUE(topo.is_closed_2_manifold());
+  std::size_t components = 0;
+  topo.face_components(&components);
+  EXPECT_EQ(components, hair.num_strands());
+  EXPECT_GT(m.signed_volume(), 0);
 }
 
 }  // namespace
