@@ -26,8 +26,13 @@ struct Tokens {
   }
 };
 
+// s in quotes, cut to 40 characters (built piecewise: GCC 12 warns
+// spuriously (-Wrestrict) about chains of string operator+).
 std::string show(std::string_view s) {
-  return "'" + std::string(s.substr(0, 40)) + (s.size() > 40 ? "...'" : "'");
+  std::string out = "'";
+  out.append(s.substr(0, 40));
+  out += s.size() > 40 ? "...'" : "'";
+  return out;
 }
 
 // Everything a pass over the file collects; `mesh` selects f or l records.

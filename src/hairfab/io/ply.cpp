@@ -1,3 +1,4 @@
+// The PLY reader and the PLY helpers of ply.h (the writer is ply_write.cpp).
 #include "hairfab/io/ply.h"
 
 #include <algorithm>
@@ -9,38 +10,18 @@
 namespace hairfab::io {
 namespace {
 
-constexpr std::uint64_t kMaxU64 = std::numeric_limits<std::uint64_t>::max();
-
+// s in quotes, cut to 60 characters (built piecewise: GCC 12 warns
+// spuriously (-Wrestrict) about chains of string operator+).
 std::string show(std::string_view s) {
-  return "'" + std::string(s.substr(0, 60)) + (s.size() > 60 ? "...'" : "'");
-}
-
-// Largest value a list length of this (integer) type can hold.
-std::uint64_t max_count(PlyType t) {
-  return visit_ply_type(t, [](auto tag) -> std::uint64_t {
-    using T = decltype(tag);
-    if constexpr (std::is_integral_v<T>) return static_cast<std::uint64_t>(std::numeric_limits<T>::max());
-    else return 0;
-  });
+  std::string out = "'";
+  out.append(s.substr(0, 60));
+  out += s.size() > 60 ? "...'" : "'";
+  return out;
 }
 
 void reverse_each(unsigned char* p, std::size_t count, std::size_t size) {
   if (size == 1) return;
   for (std::size_t i = 0; i < count; ++i) std::reverse(p + i * size, p + (i + 1) * size);
-}
-
-// Bytes of one row that do not depend on list lengths: scalars plus list counts.
-std::size_t fixed_row_size(const PlyElement& e) {
-  std::size_t n = 0;
-  for (const PlyProperty& p : e.properties)
-    n += p.is_list ? ply_type_size(p.count_type) : ply_type_size(p.type);
-  return n;
-}
-
-bool has_lists(const PlyElement& e) {
-  for (const PlyProperty& p : e.properties)
-    if (p.is_list) return true;
-  return false;
 }
 
 // Text after the keyword of a comment/obj_info line.
@@ -126,22 +107,6 @@ Header parse_header(LineReader& lines, std::span<const char> bytes) {
   }
   h.data_offset = std::min(lines.offset(), bytes.size());
   return h;
-}
-
-// Strided copy of one fixed-size field out of `count` rows of `row` bytes.
-template <std::size_t S>
-void gather(unsigned char* dst, const char* src, std::size_t count, std::size_t row) {
-  for (std::size_t r = 0; r < count; ++r) std::memcpy(dst + r * S, src + r * row, S);
-}
-
-void gather_field(unsigned char* dst, const char* src, std::size_t count, std::size_t row,
-                  std::size_t size) {
-  switch (size) {
-    case 1: gather<1>(dst, src, count, row); break;
-    case 2: gather<2>(dst, src, count, row); break;
-    case 4: gather<4>(dst, src, count, row); break;
-    default: gather<8>(dst, src, count, row); break;
-  }
 }
 
 // Strided copy of `count` fields of S bytes between arrays of different strides.
@@ -287,7 +252,7 @@ void read_binary(PlyFile& ply, std::span<const char> bytes, std::size_t data_off
   // Every row needs at least its fixed part: check all counts before allocating.
   std::size_t budget = in.remaining();
   for (const PlyElement& e : ply.elements) {
-    std::size_t row = fixed_row_size(e);
+    std::size_t row = e.fixed_row_size();
     if (row && e.count > budget / row)
       in.fail("element '" + e.name + "' declares " + std::to_string(e.count) +
               " rows of at least " + std::to_string(row) + " bytes, but only " +
@@ -298,17 +263,17 @@ void read_binary(PlyFile& ply, std::span<const char> bytes, std::size_t data_off
   for (PlyElement& e : ply.elements) {
     e.data_offset = in.offset();
     const std::size_t count = static_cast<std::size_t>(e.count);
-    const std::size_t row = fixed_row_size(e);
+    const std::size_t row = e.fixed_row_size();
     if (e.properties.empty()) continue;  // rows of zero bytes
     const std::string what = "element '" + e.name + "'";
-    if (!has_lists(e)) {
+    if (!e.has_lists()) {
       in.require_elements(count, row, what);
       const char* block = in.read_bytes(count * row, what).data();
       std::size_t field = 0;
       for (PlyProperty& p : e.properties) {
         const std::size_t size = ply_type_size(p.type);
         p.values.resize(count * size);
-        gather_field(p.values.data(), block + field, count, row, size);
+        copy_field(p.values.data(), size, block + field, row, count, size);
         if (swap) reverse_each(p.values.data(), count, size);
         field += size;
       }
@@ -427,7 +392,7 @@ void read_ascii(PlyFile& ply, LineReader& lines, std::span<const char> bytes,
         unsigned long long n = 0;
         if (!t.next(tok)) bad("a list length");
         auto [ptr, ec] = std::from_chars(tok.data(), tok.data() + tok.size(), n);
-        if (ec != std::errc() || ptr != tok.data() + tok.size() || n > max_count(p.count_type))
+        if (ec != std::errc() || ptr != tok.data() + tok.size() || n > ply_type_max(p.count_type))
           bad("a list length of type " + std::string(ply_type_name(p.count_type)));
         // n items need at least 2n - 1 more characters on this line.
         if (n > (line.size() - t.pos + 1) / 2)
@@ -464,167 +429,6 @@ void read_ascii(PlyFile& ply, LineReader& lines, std::span<const char> bytes,
 }
 
 // Shortest decimal that reads back to the same value.
-template <typename T>
-void append_number(std::string& out, T v) {
-  char buf[64];
-  std::to_chars_result r;
-  if constexpr (sizeof(T) == 1 && std::is_integral_v<T>) r = std::to_chars(buf, buf + sizeof buf, int(v));
-  else r = std::to_chars(buf, buf + sizeof buf, v);
-  out.append(buf, r.ptr);
-}
-
-bool is_token(std::string_view s) {
-  if (s.empty()) return false;
-  for (char c : s)
-    if (c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\0') return false;
-  return true;
-}
-
-void check_writable(const PlyFile& ply) {
-  for (const std::string& c : ply.comments)
-    if (c.find_first_of("\r\n") != std::string::npos)
-      throw InvalidData("PLY: a comment contains a line break");
-  for (const std::string& c : ply.obj_info)
-    if (c.find_first_of("\r\n") != std::string::npos)
-      throw InvalidData("PLY: an obj_info line contains a line break");
-  for (const PlyElement& e : ply.elements) {
-    if (!is_token(e.name)) throw InvalidData("PLY: element name " + show(e.name) + " is not a single word");
-    for (const PlyProperty& p : e.properties) {
-      const std::string where = "PLY element '" + e.name + "' property " + show(p.name);
-      if (!is_token(p.name)) throw InvalidData(where + ": the name is not a single word");
-      if (p.values.size() % ply_type_size(p.type))
-        throw InvalidData(where + ": value bytes are not a multiple of the type size");
-      if (!p.is_list) {
-        if (p.num_values() != e.count)
-          throw InvalidData(where + " has " + std::to_string(p.num_values()) + " values for " +
-                            std::to_string(e.count) + " rows");
-        continue;
-      }
-      if (!ply_type_is_integer(p.count_type)) throw InvalidData(where + ": list count type is not an integer");
-      const std::uint64_t cap = max_count(p.count_type);
-      if (p.list_offsets.empty()) {
-        if (p.uniform_size > cap)
-          throw InvalidData(where + ": lists of " + std::to_string(p.uniform_size) + " items do not fit the count type " +
-                            std::string(ply_type_name(p.count_type)));
-        if (p.uniform_size != 0 && e.count > p.num_values() / p.uniform_size)
-          throw InvalidData(where + ": fewer items than rows x uniform_size");
-        if (p.num_values() != e.count * p.uniform_size)
-          throw InvalidData(where + " has " + std::to_string(p.num_values()) + " items, expected " +
-                            std::to_string(e.count) + " rows x " + std::to_string(p.uniform_size));
-        continue;
-      }
-      if (p.list_offsets.size() != e.count + 1 || p.list_offsets.front() != 0 ||
-          p.list_offsets.back() != p.num_values())
-        throw InvalidData(where + ": list offsets do not match the rows and items");
-      for (std::size_t r = 0; r < e.count; ++r) {
-        if (p.list_offsets[r + 1] < p.list_offsets[r])
-          throw InvalidData(where + ": list offsets decrease at row " + std::to_string(r));
-        if (p.list_offsets[r + 1] - p.list_offsets[r] > cap)
-          throw InvalidData(where + ": row " + std::to_string(r) + " has a list of " +
-                            std::to_string(p.list_offsets[r + 1] - p.list_offsets[r]) +
-                            " items, more than its count type " +
-                            std::string(ply_type_name(p.count_type)) + " can hold");
-      }
-    }
-  }
-}
-
-void append_count(std::string& out, PlyType type, std::uint64_t n, bool swap) {
-  visit_ply_type(type, [&](auto tag) {
-    using T = decltype(tag);
-    T v = static_cast<T>(n);
-    char raw[sizeof(T)];
-    std::memcpy(raw, &v, sizeof(T));
-    if (swap) std::reverse(raw, raw + sizeof(T));
-    out.append(raw, sizeof(T));
-  });
-}
-
-template <std::size_t S>
-void scatter(char* dst, const unsigned char* src, std::size_t count, std::size_t row) {
-  for (std::size_t r = 0; r < count; ++r) std::memcpy(dst + r * row, src + r * S, S);
-}
-
-void write_binary(const PlyFile& ply, std::string& out) {
-  const bool swap = ply.format == PlyFormat::kBinaryBigEndian;
-  std::size_t total = out.size();
-  for (const PlyElement& e : ply.elements) {
-    total += fixed_row_size(e) * static_cast<std::size_t>(e.count);
-    for (const PlyProperty& p : e.properties)
-      if (p.is_list) total += p.values.size();
-  }
-  out.reserve(total);
-  for (const PlyElement& e : ply.elements) {
-    const std::size_t count = static_cast<std::size_t>(e.count);
-    if (e.properties.empty()) continue;
-    if (!has_lists(e)) {
-      const std::size_t row = fixed_row_size(e);
-      const std::size_t base = out.size();
-      out.resize(base + row * count);
-      std::size_t field = 0;
-      for (const PlyProperty& p : e.properties) {
-        const std::size_t size = ply_type_size(p.type);
-        char* dst = out.data() + base + field;
-        const unsigned char* src = p.values.data();
-        switch (size) {
-          case 1: scatter<1>(dst, src, count, row); break;
-          case 2: scatter<2>(dst, src, count, row); break;
-          case 4: scatter<4>(dst, src, count, row); break;
-          default: scatter<8>(dst, src, count, row); break;
-        }
-        if (swap)
-          for (std::size_t r = 0; r < count; ++r) std::reverse(dst + r * row, dst + r * row + size);
-        field += size;
-      }
-      continue;
-    }
-    for (std::size_t r = 0; r < count; ++r) {
-      for (const PlyProperty& p : e.properties) {
-        const std::size_t size = ply_type_size(p.type);
-        std::size_t first = r, n = 1;
-        if (p.is_list) {
-          first = p.list_begin(r);
-          n = p.list_size(r);
-          append_count(out, p.count_type, n, swap);
-        }
-        const std::size_t at = out.size();
-        out.append(reinterpret_cast<const char*>(p.values.data()) + first * size, n * size);
-        if (swap) reverse_each(reinterpret_cast<unsigned char*>(out.data()) + at, n, size);
-      }
-    }
-  }
-}
-
-void write_ascii(const PlyFile& ply, std::string& out) {
-  for (const PlyElement& e : ply.elements) {
-    const std::size_t count = static_cast<std::size_t>(e.count);
-    for (std::size_t r = 0; r < count; ++r) {
-      bool first_token = true;
-      for (const PlyProperty& p : e.properties) {
-        std::size_t first = r, n = 1;
-        if (p.is_list) {
-          first = p.list_begin(r);
-          n = p.list_size(r);
-          if (!first_token) out += ' ';
-          append_number(out, static_cast<unsigned long long>(n));
-          first_token = false;
-        }
-        visit_ply_type(p.type, [&](auto tag) {
-          using T = decltype(tag);
-          for (std::size_t k = 0; k < n; ++k) {
-            T v;
-            std::memcpy(&v, p.values.data() + (first + k) * sizeof(T), sizeof(T));
-            if (!first_token) out += ' ';
-            append_number(out, v);
-            first_token = false;
-          }
-        });
-      }
-      out += '\n';
-    }
-  }
-}
-
 }  // namespace
 
 std::size_t ply_type_size(PlyType type) {
@@ -657,6 +461,14 @@ std::optional<PlyType> parse_ply_type(std::string_view name) {
   return std::nullopt;
 }
 
+std::uint64_t ply_type_max(PlyType type) {
+  return visit_ply_type(type, [](auto tag) -> std::uint64_t {
+    using T = decltype(tag);
+    if constexpr (std::is_integral_v<T>) return static_cast<std::uint64_t>(std::numeric_limits<T>::max());
+    else return 0;
+  });
+}
+
 bool ply_type_is_integer(PlyType type) {
   return type != PlyType::kFloat32 && type != PlyType::kFloat64;
 }
@@ -679,6 +491,16 @@ PlyProperty* PlyElement::find(std::string_view property) {
   return const_cast<PlyProperty*>(std::as_const(*this).find(property));
 }
 
+std::size_t PlyElement::fixed_row_size() const {
+  std::size_t n = 0;
+  for (const PlyProperty& p : properties) n += ply_type_size(p.is_list ? p.count_type : p.type);
+  return n;
+}
+
+bool PlyElement::has_lists() const {
+  return std::any_of(properties.begin(), properties.end(), [](const PlyProperty& p) { return p.is_list; });
+}
+
 const PlyElement* PlyFile::find(std::string_view element) const {
   for (const PlyElement& e : elements)
     if (e.name == element) return &e;
@@ -690,7 +512,7 @@ PlyElement* PlyFile::find(std::string_view element) {
 
 IoError::Location PlyFile::location(const PlyElement& e, std::uint64_t row) const {
   if (format == PlyFormat::kAscii) return {.byte_offset = std::nullopt, .line = e.first_line + row};
-  std::uint64_t offset = e.data_offset + row * fixed_row_size(e);
+  std::uint64_t offset = e.data_offset + row * e.fixed_row_size();
   for (const PlyProperty& p : e.properties)
     if (p.is_list && (p.list_offsets.empty() || row < p.list_offsets.size()))
       offset += p.list_begin(row) * ply_type_size(p.type);
@@ -763,34 +585,6 @@ LengthUnit ply_unit(const PlyFile& ply) {
 std::string ply_unit_comment(LengthUnit unit) {
   if (unit == LengthUnit::kUnknown) return {};
   return "hairfab unit=" + std::string(unit_name(unit));
-}
-
-std::string serialize_ply(const PlyFile& ply) {
-  check_writable(ply);
-  std::string out = "ply\nformat ";
-  out += ply_format_name(ply.format);
-  out += " 1.0\n";
-  for (const std::string& c : ply.comments) out += "comment " + c + "\n";
-  for (const std::string& c : ply.obj_info) out += "obj_info " + c + "\n";
-  for (const PlyElement& e : ply.elements) {
-    out += "element " + e.name + " " + std::to_string(e.count) + "\n";
-    for (const PlyProperty& p : e.properties) {
-      out += "property ";
-      if (p.is_list) {
-        out += "list ";
-        out += ply_type_name(p.count_type);
-        out += ' ';
-      }
-      out += ply_type_name(p.type);
-      out += ' ';
-      out += p.name;
-      out += '\n';
-    }
-  }
-  out += "end_header\n";
-  if (ply.format == PlyFormat::kAscii) write_ascii(ply, out);
-  else write_binary(ply, out);
-  return out;
 }
 
 }  // namespace hairfab::io

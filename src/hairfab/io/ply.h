@@ -46,6 +46,8 @@ std::string_view ply_type_name(PlyType type);
 // Accepts both spellings (uchar and uint8, float and float32, ...).
 std::optional<PlyType> parse_ply_type(std::string_view name);
 bool ply_type_is_integer(PlyType type);
+// Largest value of an integer type (the longest list its count can give); 0 for floats.
+std::uint64_t ply_type_max(PlyType type);
 // "ascii", "binary_little_endian", "binary_big_endian".
 std::string_view ply_format_name(PlyFormat format);
 
@@ -236,6 +238,9 @@ struct PlyElement {
 
   const PlyProperty* find(std::string_view property) const;
   PlyProperty* find(std::string_view property);
+  // Bytes of a binary row apart from list items: scalars plus list counts.
+  std::size_t fixed_row_size() const;
+  bool has_lists() const;
 };
 
 struct PlyFile {
@@ -261,7 +266,7 @@ PlyFile parse_ply_header(std::span<const char> bytes, const std::string& source)
 // hapPLY do). Throws IoError naming `source` and the offset/line.
 PlyFile parse_ply(std::span<const char> bytes, const std::string& source);
 
-// The bytes of `ply` in ply.format. Floats are written exactly: raw bits in
+// The bytes of `ply` in ply.format (ply_write.cpp). Floats are written exactly: raw bits in
 // binary, shortest round-trip decimal (std::to_chars, at most 9 significant
 // digits for float, 17 for double) in ascii. Throws InvalidData when property
 // sizes disagree with element counts, a list length does not fit its count

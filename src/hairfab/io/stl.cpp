@@ -141,8 +141,18 @@ TriMesh parse_ascii(std::span<const char> bytes, const std::string& source) {
   std::vector<std::uint32_t> loop;
   std::string_view line, kw, tok;
   auto expect = [&](bool ok, const char* what) {
-    if (!ok) lines.fail(std::string("expected ") + what + ", got " +
-                        (kw.empty() ? std::string("end of file") : "'" + std::string(kw.substr(0, 40)) + "'"));
+    if (ok) return;
+    std::string msg = "expected ";
+    msg += what;
+    msg += ", got ";
+    if (kw.empty()) {
+      msg += "end of file";
+    } else {
+      msg += '\'';
+      msg.append(kw.substr(0, 40));
+      msg += '\'';
+    }
+    lines.fail(msg);
   };
   while (lines.next(line)) {
     Tokens t{line};

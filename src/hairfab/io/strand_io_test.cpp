@@ -100,7 +100,9 @@ TEST(StrandIo, ReadsEveryRealFile) {
     SCOPED_TRACE(f.name);
     Strands s = read_strands(testing::shared_data(f.name));
     EXPECT_NO_THROW(s.validate({.allow_empty_strands = true}));
-    if (f.strands) EXPECT_EQ(s.num_strands(), f.strands);
+    if (f.strands) {
+      EXPECT_EQ(s.num_strands(), f.strands);
+    }
     EXPECT_GT(s.num_points(), s.num_strands());
   }
 }
@@ -114,8 +116,9 @@ TEST(MeshIo, ReadsRealHeadsAndDetectsContent) {
     EXPECT_NO_THROW(m.validate());
     EXPECT_GT(m.num_faces(), 100u);
   }
-  if (std::filesystem::exists(testing::shared_data("Bangs_100_binary.ply")))
+  if (std::filesystem::exists(testing::shared_data("Bangs_100_binary.ply"))) {
     EXPECT_EQ(detect_content(testing::shared_data("Bangs_100_binary.ply")), FileContent::kStrands);
+  }
 }
 
 TEST(MeshIo, EveryFormatRoundTripsTheBox) {

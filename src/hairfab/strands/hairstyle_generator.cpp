@@ -34,6 +34,19 @@ constexpr float kFlowJitter = 0.35f;      // rad, spread of the combing directio
 constexpr float kMinClearance = 1e-3f;    // cm, projection target when head_margin is 0
 constexpr float kBoundTolerance = 1e-4f;  // cm, slack for skipping queries by the Lipschitz bound
 constexpr int kMaxProjections = 8;
+// Collision resolution: share of a strand's deflection by the head
+// recovered per point, at most kReturnLimit times the styled segment length.
+constexpr float kReturnRate = 0.25f;
+constexpr float kReturnLimit = 0.5f;
+// Clumping acts between strands that run close together: the pull towards
+// the guide is weighted by exp(-(d / R)^2), d the distance between the two
+// centrelines at that point and R = kClumpReach * length. Without it a strand
+// whose guide went the other way (a parting: guide and strand roots 1 cm
+// apart, tips 15-25 cm apart) was dragged through the head. The Gaussian
+// keeps the pull's change per point within the clump weight times the
+// change of d (|d (d e^(-d^2/R^2))/dd| <= 1), so it adds no kinks, and the
+// pull itself within 0.43 R times the clump weight.
+constexpr float kClumpReach = 0.4f;
 constexpr std::uint64_t kRootSalt = 0x726f6f74735f5f31ull;
 constexpr std::uint64_t kGuideRootSalt = 0x6775696465727431ull;
 constexpr std::uint64_t kGuideSalt = 0x6775696465733031ull;
@@ -242,20 +255,39 @@ void add_waves_and_curls(std::span<Vec3f> pts, const StyleParameters& sp, Rng& r
   for (std::size_t k = 0; k < n; ++k) pts[k] += offsets[k];
 }
 
-// Final pass: every point after the root at least margin/2 from the head
-// (projected to the margin when closer); falls back to repeating the
-// previous point if a projection fails.
+// Final pass, point by point from the root: point k starts from resolved
+// point k-1 plus the styled segment k-1 -> k (plus, once a projection has
+// deflected the strand, a bounded pull back towards the styled position) and
+// is projected out when closer than margin/2. Projecting each styled point
+// on its own jumped across the head wherever a style offset had put points
+// deep inside (the nearest surface point is discontinuous there: 17 cm
+// segments); starting from a point at most one bounded segment from the
+// last resolved one keeps every projection, and so every segment, short
+// (about |styled segment| * (1 + kReturnLimit) + margin at most), so the
+// strand slides along the head where its styled shape would enter it.
 void resolve_collisions(const HeadModel& head, float margin, std::span<Vec3f> pts) {
   Clearance clearance(head, margin);
+  Vec3f styled_prev = pts[0];
   pts[0] = push_outside(head, pts[0]);
   clearance.reset(head.signed_distance(pts[0]));
   for (std::size_t k = 1; k < pts.size(); ++k) {
-    const float moved = (pts[k] - pts[k - 1]).norm();
-    const auto r = clearance.keep_out(pts[k], moved, 0.5f * margin);
-    if (r.failed) {
-      pts[k] = pts[k - 1];
-      clearance.reset(std::max(head.signed_distance(pts[k]), 0.f));
+    const Vec3f styled = pts[k];
+    const Vec3f segment = styled - styled_prev;
+    const Vec3f lag = styled_prev - pts[k - 1];  // deflection so far
+    Vec3f q = styled;                            // undeflected so far: the styled point
+    if (!lag.isZero()) {
+      Vec3f back = kReturnRate * lag;
+      const float limit = kReturnLimit * segment.norm(), len = back.norm();
+      if (len > limit) back *= limit / len;
+      q = pts[k - 1] + segment + back;
     }
+    const auto r = clearance.keep_out(q, (q - pts[k - 1]).norm(), 0.5f * margin);
+    if (r.failed) {
+      q = pts[k - 1];
+      clearance.reset(std::max(head.signed_distance(q), 0.f));
+    }
+    styled_prev = styled;
+    pts[k] = q;
   }
 }
 
@@ -455,7 +487,8 @@ Strands generate_hairstyle(const HairstyleOptions& options, const HeadModel& hea
   const std::size_t num_guides = sp.clumping > 0 ? std::min(options.num_clumps, count) : 0;
   const std::vector<ScalpSample> guide_roots =
       head.sample_scalp(num_guides, options.seed ^ kGuideRootSalt);
-  std::vector<Vec3f> guides(num_guides * n);
+  // Styled guides and their centrelines (the clump weight's distance).
+  std::vector<Vec3f> guides(num_guides * n), guide_centrelines(num_guides * n);
   parallel_for(
       0, num_guides,
       [&](std::size_t c) {
@@ -464,9 +497,12 @@ Strands generate_hairstyle(const HairstyleOptions& options, const HeadModel& hea
                                                     static_cast<float>(rng.uniform(-1.0, 1.0)));
         std::span<Vec3f> g(guides.data() + c * n, n);
         grow_centreline(head, guide_roots[c], length, gp, rng, g);
+        std::copy(g.begin(), g.end(), guide_centrelines.begin() + c * n);
         add_waves_and_curls(g, sp, rng);
       },
       8);
+  // -1 / R^2 of the clump distance falloff (see kClumpReach).
+  const float clump_falloff = -1.f / std::pow(kClumpReach * sp.length, 2.f);
   std::optional<GuideIndex> guide_index;
   if (num_guides > 0) guide_index.emplace(guide_roots);
 
@@ -497,10 +533,18 @@ Strands generate_hairstyle(const HairstyleOptions& options, const HeadModel& hea
                                                     static_cast<float>(rng.uniform(-1.0, 1.0)));
         std::span<Vec3f> pts(out.points.data() + s * n, n);
         grow_centreline(head, roots[s], length, gp, rng, pts);
-        add_waves_and_curls(pts, sp, rng);
         if (guide_index) {
-          const Vec3f* g = guides.data() + guide_index->nearest(roots[s].position) * n;
-          for (std::size_t k = 1; k < n; ++k) pts[k] += clump_weight[k] * (g[k] - pts[k]);
+          const std::size_t guide = guide_index->nearest(roots[s].position);
+          const Vec3f* g = guides.data() + guide * n;
+          const Vec3f* gc = guide_centrelines.data() + guide * n;
+          // Weights from the centrelines, before the style moves pts.
+          std::vector<float> weight(n);
+          for (std::size_t k = 0; k < n; ++k)
+            weight[k] = clump_weight[k] * std::exp(clump_falloff * (gc[k] - pts[k]).squaredNorm());
+          add_waves_and_curls(pts, sp, rng);
+          for (std::size_t k = 1; k < n; ++k) pts[k] += weight[k] * (g[k] - pts[k]);
+        } else {
+          add_waves_and_curls(pts, sp, rng);
         }
         if (sp.frizz > 0) {
           // Uniform per axis in [-frizz, frizz]: RMS length of the jitter = frizz.

@@ -15,12 +15,20 @@
 //     made tangent to the head, so hair drapes over the head.
 //  2. Style: waves (a sinusoidal offset along the parallel-transport normal)
 //     and curls (a helix of curl_radius about the centreline), both ramped in
-//     over the first 1.5 cm; clumping (points pulled towards the nearest of
-//     num_clumps guide strands, grown the same way, with a weight rising
-//     from 0 at the root to `clumping` at the tip); frizz (per-point jitter,
-//     uniform per axis, of RMS length `frizz`).
-//  3. Collision: every point after the root is projected out of the head
-//     again; the result keeps signed_distance >= 0 at every point.
+//     over the first 1.5 cm and scaled per strand by a factor uniform in
+//     [0.8, 1.2]; clumping (points pulled towards the nearest of num_clumps
+//     guide strands, grown the same way, with a weight rising from 0 at the
+//     root to `clumping` at the tip, times exp(-(d / 0.4 length)^2) for
+//     centrelines d apart there, so strands whose guide went another way,
+//     as across a parting, are not dragged through the head); frizz
+//     (per-point jitter, uniform per axis, of RMS length `frizz`).
+//  3. Collision, point by point from the root: each point follows the
+//     previous resolved one by its styled segment (drifting back towards its
+//     styled position once deflected) and is projected out of the head when
+//     closer than head_margin / 2. Strands slide over the head where their
+//     style would enter it, every point keeps signed_distance >= 0, and a
+//     segment stays within about 1.5 times its styled length plus
+//     head_margin (no jumps across the head).
 // Units are centimetres and the head convention is that of
 // geometry/parametric_head.h (+y up, +z front).
 //

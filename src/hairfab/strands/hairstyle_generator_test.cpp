@@ -4,10 +4,15 @@
 #include <tbb/global_control.h>
 #include <tbb/task_arena.h>
 
+#include <algorithm>
 #include <cmath>
+#include <map>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "hairfab/geometry/mesh_distance.h"
+#include "hairfab/testing/testing.h"
 #include "hairfab/util/error.h"
 
 namespace hairfab {
@@ -299,6 +304,110 @@ TEST(HairstyleGenerator, RejectsBadOptions) {
   o = good;
   o.color = Vec3f(0.5f, 2.f, 0.f);
   expect_bad(o, "color");
+}
+
+// The heads of the jump and length tests: analytic, its mesh, and a box (a
+// mesh head with sharp edges, where the nearest surface point of an inside
+// point is most discontinuous).
+struct NamedHead {
+  std::string name;
+  const HeadModel* head;
+};
+
+const std::vector<NamedHead>& jump_test_heads() {
+  static const MeshHead mesh_head(head().mesh(24));
+  static const MeshHead box_head(
+      testing::make_box_mesh(Vec3f(-8.f, -10.f, -9.f), Vec3f(8.f, 10.f, 9.f)));
+  static const std::vector<NamedHead> heads = {
+      {"parametric", &head()}, {"mesh", &mesh_head}, {"box", &box_head}};
+  return heads;
+}
+
+// The default options of a style with enough strands (and the default 300
+// clumps) that strands whose clump guide went another way occur.
+HairstyleOptions jump_test_options(HairStyle style) {
+  HairstyleOptions o;
+  o.style = style;
+  o.count = 1000;
+  o.points_per_strand = 48;
+  return o;
+}
+
+// The hair of jump_test_options(style) on jump_test_heads()[h], grown once.
+const Strands& jump_test_hair(std::size_t h, HairStyle style) {
+  static std::map<std::pair<std::size_t, HairStyle>, Strands> cache;
+  auto it = cache.find({h, style});
+  if (it == cache.end())
+    it = cache
+             .emplace(std::pair(h, style),
+                      generate_hairstyle(jump_test_options(style), *jump_test_heads()[h].head))
+             .first;
+  return it->second;
+}
+
+// Within a strand, styled segments differ by the arc factor of the style
+// (at most sqrt(1 + (2 pi a / lambda)^2) ~ 1.42 between the steepest and the
+// flattest part of the wavy preset's sine), the first one rises from the
+// scalp to head_margin as well (1.5x the others for the short preset),
+// frizz changes each by up to 2 sqrt(3) frizz, and sliding over the head
+// shortens some; 3x the median bounds all of these. Projecting points deep
+// inside the head to its nearest surface point made single segments of up to
+// 40x the median (17 cm in 0.44 cm ones).
+TEST(HairstyleGenerator, NoSegmentJumpsOnAnyHead) {
+  for (std::size_t h = 0; h < jump_test_heads().size(); ++h) {
+    for (HairStyle style : all_hair_styles()) {
+      const Strands& s = jump_test_hair(h, style);
+      for (std::size_t i = 0; i < s.num_strands(); ++i) {
+        const auto p = s.strand(i);
+        std::vector<float> segments;
+        for (std::size_t k = 1; k < p.size(); ++k) segments.push_back((p[k] - p[k - 1]).norm());
+        const float longest = *std::max_element(segments.begin(), segments.end());
+        std::nth_element(segments.begin(), segments.begin() + segments.size() / 2, segments.end());
+        ASSERT_LE(longest, 3.f * segments[segments.size() / 2])
+            << jump_test_heads()[h].name << " " << hair_style_name(style) << " strand " << i;
+      }
+    }
+  }
+}
+
+// The box head is not covered by the penetration tests above.
+TEST(HairstyleGenerator, NoStyleEntersABoxHead) {
+  const std::size_t box = 2;
+  const HeadModel& h = *jump_test_heads()[box].head;
+  for (HairStyle style : all_hair_styles()) {
+    const Strands& s = jump_test_hair(box, style);
+    for (std::size_t p = 0; p < s.num_points(); ++p)
+      ASSERT_GE(h.signed_distance(s.points[p]), 0.f) << hair_style_name(style) << " point " << p;
+  }
+}
+
+// A strand's centreline is at most length * (1 + length_variation) long, and
+// the style moves each point by an offset in the plane normal to it: a helix
+// of radius r and f turns per 10 cm has arc factor sqrt(1 + (2 pi r f / 10)^2),
+// and a sine of amplitude a and period lambda at most sqrt(1 + (2 pi a /
+// lambda)^2), where r and a are up to 1.2x the style's (per-strand size
+// variation). 5% slack covers the offset's tangential part on the bent
+// centreline, frizz, and clumping (a blend of two such strands, the strand's
+// and its guide's, plus the change of the blend weight); head_margin is what
+// the first segment rises from the scalp. Projected jumps made curly strands
+// 3.4x too long (77 cm for a 23 cm request).
+TEST(HairstyleGenerator, StrandLengthsStayWithinTheStyledArcLength) {
+  for (std::size_t h = 0; h < jump_test_heads().size(); ++h) {
+    for (HairStyle style : all_hair_styles()) {
+      const HairstyleOptions o = jump_test_options(style);
+      const StyleParameters sp = o.style_parameters();
+      const double slope =
+          2 * M_PI * 1.2 *
+          (sp.wave_amplitude / sp.wave_length + sp.curl_radius * sp.curl_frequency / 10);
+      const double bound =
+          sp.length * (1 + o.length_variation) * std::sqrt(1 + slope * slope) * 1.05 +
+          o.head_margin;
+      const Strands& s = jump_test_hair(h, style);
+      for (std::size_t i = 0; i < s.num_strands(); ++i)
+        ASSERT_LE(polyline_length(s.strand(i)), bound)
+            << jump_test_heads()[h].name << " " << hair_style_name(style) << " strand " << i;
+    }
+  }
 }
 
 TEST(HairstyleGenerator, ZeroMarginAndCoarseStrandsStayOutside) {

@@ -170,6 +170,7 @@ T lerp(const T& a, const T& b, double u) {
 void ResampleOptions::validate() const {
   if (max_points_per_strand < 2 || max_points_per_strand > (std::size_t(1) << 24))
     throw InvalidArgument("max_points_per_strand", "must be in [2, 16777216]");
+  if (max_total_points < 1) throw InvalidArgument("max_total_points", "must be >= 1");
   if (mode == ResampleMode::kSegmentLength) {
     if (!(segment_length > 0) || !std::isfinite(segment_length))
       throw InvalidArgument("segment_length", "must be a finite number > 0");
@@ -210,9 +211,10 @@ Strands resample(const Strands& in, const ResampleOptions& opt) {
   std::uint64_t total = 0;
   for (std::size_t s = 0; s < ns; ++s) {
     total += segs[s] ? segs[s] + 1 : in.strand_size(s);
-    if (total > std::numeric_limits<std::uint32_t>::max())
+    if (total > std::numeric_limits<std::uint32_t>::max() || total > opt.max_total_points)
       throw InvalidArgument(opt.mode == ResampleMode::kPointCount ? "num_points" : "segment_length",
-                            "the result would exceed 2^32 - 1 points");
+                            "the result would exceed max_total_points (" +
+                                std::to_string(opt.max_total_points) + ") points");
     out.offsets[s + 1] = static_cast<std::uint32_t>(total);
   }
   out.points.resize(total);

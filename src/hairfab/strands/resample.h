@@ -30,13 +30,14 @@ struct ResampleOptions {
   std::size_t num_points = 32;      // kPointCount: points per strand, in [2, max_points_per_strand]
   ResampleSpacing spacing = ResampleSpacing::kArcLength;  // where the new points go
   std::size_t max_points_per_strand = 100000;  // cap bounding memory, in [2, 2^24]
+  std::size_t max_total_points = 200000000;    // the result may not exceed this (memory), >= 1
 
   void validate() const;
 };
 
 // Resamples every strand (in parallel; deterministic). Throws
-// InvalidArgument for bad options or when the result would exceed 2^32 - 1
-// points.
+// InvalidArgument for bad options or when the result would exceed
+// max_total_points (or 2^32 - 1) points.
 Strands resample(const Strands& strands, const ResampleOptions& options = {});
 
 }  // namespace hairfab

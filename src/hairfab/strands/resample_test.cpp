@@ -149,3 +149,20 @@ TEST(ResampleTest, LargeInputIsFast) {
 
 }  // namespace
 }  // namespace hairfab
+
+namespace hairfab {
+namespace {
+
+TEST(ResampleTest, TotalPointCapThrows) {
+  const Strands in = testing::make_helix_strands(100, 10);
+  ResampleOptions opt;
+  opt.mode = ResampleMode::kPointCount;
+  opt.num_points = 1000;
+  opt.max_total_points = 50000;
+  EXPECT_THROW(resample(in, opt), InvalidArgument);
+  opt.max_total_points = 100000;
+  EXPECT_EQ(resample(in, opt).num_points(), 100000u);
+}
+
+}  // namespace
+}  // namespace hairfab

@@ -13,6 +13,8 @@ namespace {
 
 using Vec3d = Eigen::Vector3d;
 
+constexpr std::size_t kMaxTaps = 256;  // Gaussian window: at most this many points either side
+
 void laplacian_pass(std::vector<Vec3d>& p, std::vector<Vec3d>& tmp, double lambda, bool fix_tip) {
   const std::size_t n = p.size();
   tmp = p;
@@ -31,26 +33,31 @@ void gaussian_pass(std::vector<Vec3d>& p, std::vector<Vec3d>& tmp, double sigma,
   const double floor_w = std::exp(-reach * reach * inv);
   auto kernel = [&](double d) { return std::max(0.0, std::exp(-d * d * inv) - floor_w); };
   tmp = p;
+  // Window also cut at kMaxTaps points either side (bounds the cost of a
+  // sigma spanning many segments; such a kernel is flat there anyway).
+  constexpr std::size_t W = kMaxTaps;
   std::size_t lo = 0;
   for (std::size_t i = 1; i < n; ++i) {
     if (i == n - 1 && fix_tip) break;
     while (s[lo] < s[i] - reach) ++lo;
     Vec3d acc = Vec3d::Zero();
     double wsum = 0;
-    for (std::size_t k = lo; k < n && s[k] <= s[i] + reach; ++k) {
+    const std::size_t first = std::max(lo, i > W ? i - W : 0), last = std::min(n - 1, i + W);
+    for (std::size_t k = first; k <= last && s[k] <= s[i] + reach; ++k) {
       const double w = kernel(s[k] - s[i]);
       acc += w * p[k];
       wsum += w;
     }
     // Odd reflection about the root: virtual point 2 p_0 - p_k at arc -s_k.
-    for (std::size_t k = 1; k < n && s[k] <= reach - s[i]; ++k) {
+    for (std::size_t k = 1; k < n && i + k <= W && s[k] <= reach - s[i]; ++k) {
       const double w = kernel(s[k] + s[i]);
       acc += w * (2.0 * p[0] - p[k]);
       wsum += w;
     }
     // Odd reflection about a fixed tip: 2 p_n - p_k at arc 2 L - s_k.
     if (fix_tip)
-      for (std::size_t k = n - 1; k-- > 0 && (2 * L - s[k]) <= s[i] + reach;) {
+      for (std::size_t k = n - 1; k-- > 0 && (2 * L - s[k]) <= s[i] + reach &&
+                                  2 * (n - 1) - k - i <= W;) {
         const double dk = 2 * L - s[k] - s[i];
         const double w = kernel(dk);
         acc += w * (2.0 * p[n - 1] - p[k]);
@@ -64,8 +71,8 @@ void gaussian_pass(std::vector<Vec3d>& p, std::vector<Vec3d>& tmp, double sigma,
 }  // namespace
 
 void SmoothOptions::validate() const {
-  if (iterations < 0 || iterations > 100000)
-    throw InvalidArgument("iterations", "must be in [0, 100000]");
+  if (iterations < 0 || iterations > 10000)
+    throw InvalidArgument("iterations", "must be in [0, 10000]");
   if (method == SmoothMethod::kLaplacian && (!(strength > 0) || strength > 1))
     throw InvalidArgument("strength", "must be in (0, 1]");
   if (method == SmoothMethod::kGaussian && (!(sigma >= 0) || !std::isfinite(sigma)))

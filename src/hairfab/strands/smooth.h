@@ -10,7 +10,8 @@
 //    in arc length (shifted to vanish at 3 sigma, where it is cut). Fixed
 //    ends use an odd reflection of the strand about the end point (which
 //    keeps that point and the straight-line trend); a free tip uses the
-//    renormalised one-sided kernel. Cost grows with sigma / segment length.
+//    renormalised one-sided kernel. The window is also cut at 256 points
+//    either side, bounding the cost of very wide kernels.
 //
 // Laplacian smoothing shrinks curves; preserve_segment_lengths restores each
 // segment's original length along its smoothed direction, from the root out.
@@ -24,7 +25,7 @@ enum class SmoothMethod { kLaplacian, kGaussian };
 
 struct SmoothOptions {
   SmoothMethod method = SmoothMethod::kLaplacian;  // which filter
-  int iterations = 10;             // number of passes, in [0, 100000]
+  int iterations = 10;             // number of passes, in [0, 10000]
   double strength = 0.5;           // kLaplacian: step size lambda, in (0, 1]
   double sigma = 0;                // kGaussian: std dev in strand units; 0 = 2x each strand's mean segment length
   bool fix_tip = false;            // keep the last point of each strand fixed too

@@ -69,6 +69,18 @@ TEST(SmoothTest, FixedTipStaysAndStraightLinesStayStraight) {
   for (std::size_t s = 0; s < in.num_strands(); ++s) EXPECT_EQ(out.strand(s).back(), in.strand(s).back());
 }
 
+TEST(SmoothTest, WideGaussianStaysBoundedAndFinite) {
+  // sigma far beyond the strand: the window is cut, results stay finite.
+  const Strands in = testing::make_helix_strands(4, 600, 9);
+  SmoothOptions opt;
+  opt.method = SmoothMethod::kGaussian;
+  opt.sigma = 1e6;
+  opt.iterations = 2;
+  const Strands out = smooth_strands(in, opt);
+  for (const Vec3f& p : out.points) EXPECT_TRUE(p.allFinite());
+  for (std::size_t s = 0; s < in.num_strands(); ++s) EXPECT_EQ(out.strand(s)[0], in.strand(s)[0]);
+}
+
 TEST(SmoothTest, PreserveSegmentLengths) {
   const Strands in = noisy_helices(20, 6);
   SmoothOptions opt;
@@ -94,6 +106,7 @@ TEST(SmoothTest, ZeroIterationsAndShortStrandsAreUnchanged) {
 TEST(SmoothTest, BadOptionsThrow) {
   const Strands in = noisy_helices(2, 8);
   EXPECT_THROW(smooth_strands(in, {.iterations = -1}), InvalidArgument);
+  EXPECT_THROW(smooth_strands(in, {.iterations = 10001}), InvalidArgument);
   EXPECT_THROW(smooth_strands(in, {.strength = 0}), InvalidArgument);
   EXPECT_THROW(smooth_strands(in, {.strength = 1.5}), InvalidArgument);
   EXPECT_THROW(smooth_strands(in, {.method = SmoothMethod::kGaussian, .sigma = -1}), InvalidArgument);

@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <limits>
+#include <string>
 #include <vector>
 
 #include "hairfab/util/error.h"
@@ -63,6 +64,7 @@ void TubifyOptions::validate() const {
   if (!(radius >= 0) || !std::isfinite(radius)) throw InvalidArgument("radius", "must be finite and >= 0");
   if (!(min_radius >= 0) || !std::isfinite(min_radius))
     throw InvalidArgument("min_radius", "must be finite and >= 0");
+  if (max_vertices < 1) throw InvalidArgument("max_vertices", "must be >= 1");
 }
 
 TriMesh tubify(const Strands& strands, const TubifyOptions& opt) {
@@ -82,8 +84,9 @@ TriMesh tubify(const Strands& strands, const TubifyOptions& opt) {
     vbeg[s + 1] = vbeg[s] + (ok ? pts.size() * k + 2 : 0);
     fbeg[s + 1] = fbeg[s] + (ok ? 2 * k * pts.size() : 0);
   }
-  if (vbeg[ns] > std::numeric_limits<std::uint32_t>::max())
-    throw InvalidArgument("sides", "the tube mesh would exceed 2^32 - 1 vertices");
+  if (vbeg[ns] > std::numeric_limits<std::uint32_t>::max() || vbeg[ns] > opt.max_vertices)
+    throw InvalidArgument("max_vertices", "the tube mesh would have " + std::to_string(vbeg[ns]) +
+                                              " vertices, more than " + std::to_string(opt.max_vertices));
   TriMesh mesh;
   mesh.unit = strands.unit;
   mesh.positions.resize(vbeg[ns]);
@@ -114,6 +117,7 @@ TriMesh tubify(const Strands& strands, const TubifyOptions& opt) {
       const Vec3d binormal = t[i].cross(normal);
       const std::size_t p = strands.begin(s) + i;
       double r = use_thickness ? 0.5 * strands.thickness[p] : opt.radius;
+      if (!(r >= 0) || !std::isfinite(r)) r = 0;  // bad thickness values: a degenerate ring
       r = std::max(r, double(opt.min_radius));
       const Vec3d c = pts[i].cast<double>();
       for (std::size_t j = 0; j < k; ++j) {

@@ -24,14 +24,15 @@ struct TubifyOptions {
   float min_radius = 0;     // lower bound on every ring radius in strand units, >= 0
   bool colors = true;       // copy strand colors to the vertices when present
   bool directions = true;   // store the unit strand tangent per vertex (TriMesh::directions)
+  std::size_t max_vertices = 100000000;  // the mesh may not exceed this (memory), >= 1
 
   void validate() const;
 };
 
 // Vertices are laid out strand after strand: the rings root to tip, then the
 // root cap centre, then the tip cap centre. Throws InvalidArgument("radius")
-// when radius is 0 and the strands have no thickness, and when the mesh
-// would exceed 2^32 - 1 vertices.
+// when radius is 0 and the strands have no thickness, and
+// InvalidArgument("max_vertices") when the mesh would exceed it.
 TriMesh tubify(const Strands& strands, const TubifyOptions& options = {});
 
 }  // namespace hairfab

@@ -98,6 +98,8 @@ TEST(TubifyTest, BadOptionsThrow) {
   EXPECT_THROW(tubify(s, {.radius = -1}), InvalidArgument);
   EXPECT_THROW(tubify(s, {.radius = NAN}), InvalidArgument);
   EXPECT_EQ(tubify(Strands{}, {.radius = 1}).num_vertices(), 0u);
+  EXPECT_THROW(tubify(s, {.sides = 8, .radius = 1, .max_vertices = 25}), InvalidArgument);  // needs 26
+  EXPECT_EQ(tubify(s, {.sides = 8, .radius = 1, .max_vertices = 26}).num_vertices(), 26u);
 }
 
 TEST(TubifyTest, RealHairGivesClosedManifoldTubes) {
