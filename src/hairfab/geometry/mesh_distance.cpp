@@ -100,7 +100,7 @@ inline Vec3f normalized_or_zero(const Vec3d& v) {
 
 constexpr int kMaxSahDepth = 48;  // deeper nodes split at the median: depth stays logarithmic
 constexpr int kNumBins = 16;
-constexpr int kStackSize = 128;   // > kMaxSahDepth + log2(2^32) + 1
+constexpr int kStackSize = 128;  // > kMaxSahDepth + log2(2^32) + 1
 
 }  // namespace
 
@@ -127,8 +127,7 @@ MeshDistance::MeshDistance(const TriMesh& mesh, const MeshDistanceOptions& optio
   std::vector<std::uint64_t> directed;
   directed.reserve(3 * faces_.size());
   for (const Face& f : faces_)
-    for (int k = 0; k < 3; ++k)
-      directed.push_back(std::uint64_t(f[k]) << 32 | f[(k + 1) % 3]);
+    for (int k = 0; k < 3; ++k) directed.push_back(std::uint64_t(f[k]) << 32 | f[(k + 1) % 3]);
   std::sort(directed.begin(), directed.end());
   closed_ = std::adjacent_find(directed.begin(), directed.end()) == directed.end();
   for (std::size_t i = 0; closed_ && i < directed.size(); ++i) {
@@ -167,7 +166,8 @@ void MeshDistance::compute_pseudo_normals() {
       vsum[t[k]] += angle * unit_normal[f];
     }
   }
-  for (std::size_t v = 0; v < positions_.size(); ++v) vertex_normals_[v] = normalized_or_zero(vsum[v]);
+  for (std::size_t v = 0; v < positions_.size(); ++v)
+    vertex_normals_[v] = normalized_or_zero(vsum[v]);
 
   // Edge pseudo-normal: sum of the normals of the faces sharing the edge.
   struct EdgeRef {
@@ -188,7 +188,8 @@ void MeshDistance::compute_pseudo_normals() {
   for (std::size_t i = 0; i < edges.size();) {
     std::size_t j = i;
     Vec3d sum = Vec3d::Zero();
-    while (j < edges.size() && edges[j].key == edges[i].key) sum += unit_normal[edges[j++].halfedge / 3];
+    while (j < edges.size() && edges[j].key == edges[i].key)
+      sum += unit_normal[edges[j++].halfedge / 3];
     const Vec3f n = normalized_or_zero(sum);
     for (std::size_t k = i; k < j; ++k) edge_normals_[edges[k].halfedge] = n;
     i = j;
@@ -300,7 +301,7 @@ void MeshDistance::build(const MeshDistanceOptions& options) {
   for (std::size_t i = 0; i < nf; ++i) {
     const std::uint32_t f = order_[i];
     const Face& t = faces_[f];
-    tris_[i] = {positions_[t[0]], positions_[t[1]], positions_[t[2]], face_normals_[f], f,
+    tris_[i] = {positions_[t[0]],         positions_[t[1]], positions_[t[2]], face_normals_[f], f,
                 face_normals_[f].isZero()};
   }
 }
@@ -357,13 +358,27 @@ bool MeshDistance::query(const Vec3f& p, float& best_d2, Closest& best) const {
   best.face = f;
   const Face& t = faces_[f];
   switch (best_hit.feature) {
-    case kV0: best.normal = vertex_normals_[t[0]]; break;
-    case kV1: best.normal = vertex_normals_[t[1]]; break;
-    case kV2: best.normal = vertex_normals_[t[2]]; break;
-    case kE01: best.normal = edge_normals_[3 * f + 0]; break;
-    case kE12: best.normal = edge_normals_[3 * f + 1]; break;
-    case kE20: best.normal = edge_normals_[3 * f + 2]; break;
-    default: best.normal = face_normals_[f]; break;
+    case kV0:
+      best.normal = vertex_normals_[t[0]];
+      break;
+    case kV1:
+      best.normal = vertex_normals_[t[1]];
+      break;
+    case kV2:
+      best.normal = vertex_normals_[t[2]];
+      break;
+    case kE01:
+      best.normal = edge_normals_[3 * f + 0];
+      break;
+    case kE12:
+      best.normal = edge_normals_[3 * f + 1];
+      break;
+    case kE20:
+      best.normal = edge_normals_[3 * f + 2];
+      break;
+    default:
+      best.normal = face_normals_[f];
+      break;
   }
   if (best.normal.isZero()) {
     // Isolated degenerate geometry has no defined normal: point away from it.
@@ -403,6 +418,8 @@ float MeshDistance::signed_distance(const Vec3f& p) const {
   return side < 0 ? -c.distance : c.distance;
 }
 
-bool MeshDistance::inside(const Vec3f& p) const { return signed_distance(p) < 0; }
+bool MeshDistance::inside(const Vec3f& p) const {
+  return signed_distance(p) < 0;
+}
 
 }  // namespace hairfab

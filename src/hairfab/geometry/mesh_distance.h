@@ -71,8 +71,8 @@ class MeshDistance {
  private:
   struct Node {
     Vec3f lo = Vec3f::Zero(), hi = Vec3f::Zero();  // bounds of the subtree
-    std::uint32_t first = 0;   // leaf: first entry in order_; inner: right child
-    std::uint32_t count = 0;   // leaf: number of triangles; inner: 0
+    std::uint32_t first = 0;  // leaf: first entry in order_; inner: right child
+    std::uint32_t count = 0;  // leaf: number of triangles; inner: 0
   };
   void build(const MeshDistanceOptions& options);
   void compute_pseudo_normals();
@@ -81,9 +81,9 @@ class MeshDistance {
 
   std::vector<Vec3f> positions_;
   std::vector<Face> faces_;
-  std::vector<Vec3f> face_normals_;      // #F unit
-  std::vector<Vec3f> vertex_normals_;    // #V angle-weighted, unit
-  std::vector<Vec3f> edge_normals_;      // 3 #F, edge k of face f (v_k -> v_k+1), unit
+  std::vector<Vec3f> face_normals_;    // #F unit
+  std::vector<Vec3f> vertex_normals_;  // #V angle-weighted, unit
+  std::vector<Vec3f> edge_normals_;    // 3 #F, edge k of face f (v_k -> v_k+1), unit
   // Triangles copied in leaf order, so a leaf reads contiguous memory.
   struct LeafTriangle {
     Vec3f a, b, c;
@@ -91,9 +91,9 @@ class MeshDistance {
     std::uint32_t face = 0;
     bool degenerate = false;
   };
-  std::vector<std::uint32_t> order_;     // triangle indices in leaf order
-  std::vector<LeafTriangle> tris_;       // #F, in leaf order
-  std::vector<Node> nodes_;              // node 0 is the root; left child = index + 1
+  std::vector<std::uint32_t> order_;  // triangle indices in leaf order
+  std::vector<LeafTriangle> tris_;    // #F, in leaf order
+  std::vector<Node> nodes_;           // node 0 is the root; left child = index + 1
   Vec3f lo_ = Vec3f::Zero(), hi_ = Vec3f::Zero();
   bool closed_ = false;
   LengthUnit unit_ = LengthUnit::kUnknown;

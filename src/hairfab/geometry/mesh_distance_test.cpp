@@ -25,9 +25,9 @@ TriMesh make_icosphere(float radius, int levels) {
                          Vec3f(0, -1, t), Vec3f(0, 1, t), Vec3f(0, -1, -t), Vec3f(0, 1, -t),
                          Vec3f(t, 0, -1), Vec3f(t, 0, 1), Vec3f(-t, 0, -1), Vec3f(-t, 0, 1)})
     m.positions.push_back(v.normalized());
-  m.faces = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+  m.faces = {{0, 11, 5},  {0, 5, 1},  {0, 1, 7},  {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
              {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
-             {3, 8, 9},  {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
+             {3, 8, 9},   {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
   for (int l = 0; l < levels; ++l) {
     std::map<std::pair<std::uint32_t, std::uint32_t>, std::uint32_t> mid;
     auto midpoint = [&](std::uint32_t a, std::uint32_t b) {
@@ -99,14 +99,14 @@ bool convex_inside(const TriMesh& m, const Vec3f& p) {
   return true;
 }
 
-std::vector<Vec3f> random_points(std::size_t n, const Vec3f& lo, const Vec3f& hi, std::uint64_t seed) {
+std::vector<Vec3f> random_points(std::size_t n, const Vec3f& lo, const Vec3f& hi,
+                                 std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<float> u(0.f, 1.f);
   std::vector<Vec3f> pts(n);
   for (auto& p : pts) p = lo + (hi - lo).cwiseProduct(Vec3f(u(rng), u(rng), u(rng)));
   return pts;
 }
-
 
 TEST(MeshDistanceTest, BoxMatchesBruteForceAndAnalytic) {
   const TriMesh box = testing::make_box_mesh(Vec3f(0, 0, 0), Vec3f(1, 2, 3));

@@ -41,9 +41,7 @@ Scene make_ring_scene() {
   return scene;
 }
 
-std::span<const char> as_span(const std::string& s) {
-  return {s.data(), s.size()};
-}
+using testing::as_span;
 
 TEST(ColmapText, RingRoundTripKeepsPosesAndProjections) {
   Scene scene = make_ring_scene();

@@ -13,30 +13,14 @@
 namespace hairfab::io {
 namespace {
 
+using testing::as_span;
+using testing::put;
+
 const std::string kSource = "fixture.bin";
 
-std::span<const char> as_span(const std::string& s) {
-  return {s.data(), s.size()};
-}
-
-template <typename T>
-void put(std::string& bytes, std::size_t at, T value) {
-  std::memcpy(bytes.data() + at, &value, sizeof(T));
-}
-
 IoError expect_io_error(const std::string& bytes, const std::string& needle) {
-  try {
-    parse_ct2hair(as_span(bytes), kSource);
-  } catch (const IoError& e) {
-    const std::string what = e.what();
-    EXPECT_NE(what.find(kSource), std::string::npos) << what;
-    EXPECT_NE(what.find("byte"), std::string::npos) << what;
-    EXPECT_NE(what.find(needle), std::string::npos) << what;
-    EXPECT_TRUE(e.where().byte_offset.has_value());
-    return e;
-  }
-  ADD_FAILURE() << "no IoError for a case expecting '" << needle << "'";
-  return IoError(kSource, "none");
+  return testing::expect_binary_io_error([](std::span<const char> b) { parse_ct2hair(b, kSource); }, bytes,
+                                         kSource, needle);
 }
 
 // Helix strands in mm with what .bin keeps: positions and colors.

@@ -11,25 +11,13 @@
 namespace hairfab::io {
 namespace {
 
+using testing::as_span;
+
 const std::string kSource = "fixture.npy";
 
-std::span<const char> as_span(const std::string& s) {
-  return {s.data(), s.size()};
-}
-
 IoError expect_io_error(const std::string& bytes, const std::string& needle) {
-  try {
-    parse_npy_strands(as_span(bytes), kSource);
-  } catch (const IoError& e) {
-    const std::string what = e.what();
-    EXPECT_NE(what.find(kSource), std::string::npos) << what;
-    EXPECT_NE(what.find("byte"), std::string::npos) << what;
-    EXPECT_NE(what.find(needle), std::string::npos) << what;
-    EXPECT_TRUE(e.where().byte_offset.has_value());
-    return e;
-  }
-  ADD_FAILURE() << "no IoError for a case expecting '" << needle << "'";
-  return IoError(kSource, "none");
+  return testing::expect_binary_io_error([](std::span<const char> b) { parse_npy_strands(b, kSource); }, bytes,
+                                         kSource, needle);
 }
 
 // A hand-made .npy: magic, version, header length, the dict text, the data.

@@ -10,7 +10,7 @@
 namespace hairfab::io {
 namespace {
 
-std::span<const char> as_bytes(const std::string& s) { return {s.data(), s.size()}; }
+std::span<const char> as_bytes(const std::string& s) { return testing::as_span(s); }
 
 template <typename F>
 void expect_io_error(F&& f, const std::string& part) {

@@ -13,7 +13,7 @@
 namespace hairfab::io {
 namespace {
 
-std::span<const char> as_bytes(const std::string& s) { return {s.data(), s.size()}; }
+std::span<const char> as_bytes(const std::string& s) { return testing::as_span(s); }
 
 // The box with every attribute a PLY mesh carries; colors are multiples of
 // 1/255 (stored as uchar), the rest arbitrary floats.

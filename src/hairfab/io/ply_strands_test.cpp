@@ -13,7 +13,7 @@
 namespace hairfab::io {
 namespace {
 
-std::span<const char> as_bytes(const std::string& s) { return {s.data(), s.size()}; }
+std::span<const char> as_bytes(const std::string& s) { return testing::as_span(s); }
 
 // Helix strands whose colors are exact multiples of 1/255 (PLY stores uchar
 // colors), with every attribute the layout can carry.

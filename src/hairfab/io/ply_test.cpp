@@ -12,7 +12,7 @@
 namespace hairfab::io {
 namespace {
 
-std::span<const char> as_bytes(const std::string& s) { return {s.data(), s.size()}; }
+std::span<const char> as_bytes(const std::string& s) { return testing::as_span(s); }
 
 // One element per kind of property: every scalar type, and lists with every
 // integer count type and every item type.

@@ -11,16 +11,11 @@
 namespace hairfab::io {
 namespace {
 
+using testing::as_span;
+using testing::put;
+
 const std::string kSource = "fixture.tfx";
 
-std::span<const char> as_span(const std::string& s) {
-  return {s.data(), s.size()};
-}
-
-template <typename T>
-void put(std::string& bytes, std::size_t at, T value) {
-  std::memcpy(bytes.data() + at, &value, sizeof(T));
-}
 template <typename T>
 T get(const std::string& bytes, std::size_t at) {
   T v;
@@ -29,18 +24,8 @@ T get(const std::string& bytes, std::size_t at) {
 }
 
 IoError expect_io_error(const std::string& bytes, const std::string& needle) {
-  try {
-    parse_tfx(as_span(bytes), kSource);
-  } catch (const IoError& e) {
-    const std::string what = e.what();
-    EXPECT_NE(what.find(kSource), std::string::npos) << what;
-    EXPECT_NE(what.find("byte"), std::string::npos) << what;
-    EXPECT_NE(what.find(needle), std::string::npos) << what;
-    EXPECT_TRUE(e.where().byte_offset.has_value());
-    return e;
-  }
-  ADD_FAILURE() << "no IoError for a case expecting '" << needle << "'";
-  return IoError(kSource, "none");
+  return testing::expect_binary_io_error([](std::span<const char> b) { parse_tfx(b, kSource); }, bytes,
+                                         kSource, needle);
 }
 
 // Uniform helix strands with what TressFX keeps: root UVs, one thickness per

@@ -11,6 +11,9 @@
 namespace hairfab::io {
 namespace {
 
+using testing::as_span;
+using testing::put;
+
 const std::string kSource = "fixture.data";
 
 Strands geometry_only(Strands s) {
@@ -21,29 +24,10 @@ Strands geometry_only(Strands s) {
   return s;
 }
 
-std::span<const char> as_span(const std::string& s) {
-  return {s.data(), s.size()};
-}
-
 // Parses and expects an IoError naming the fixture, a byte offset and `needle`.
 IoError expect_io_error(const std::string& bytes, const std::string& needle) {
-  try {
-    parse_usc_data(as_span(bytes), kSource);
-  } catch (const IoError& e) {
-    const std::string what = e.what();
-    EXPECT_NE(what.find(kSource), std::string::npos) << what;
-    EXPECT_NE(what.find("byte"), std::string::npos) << what;
-    EXPECT_NE(what.find(needle), std::string::npos) << what;
-    EXPECT_TRUE(e.where().byte_offset.has_value());
-    return e;
-  }
-  ADD_FAILURE() << "no IoError for a case expecting '" << needle << "'";
-  return IoError(kSource, "none");
-}
-
-template <typename T>
-void put(std::string& bytes, std::size_t at, T value) {
-  std::memcpy(bytes.data() + at, &value, sizeof(T));
+  return testing::expect_binary_io_error([](std::span<const char> b) { parse_usc_data(b, kSource); }, bytes,
+                                         kSource, needle);
 }
 
 TEST(UscData, RoundTripIsBitExact) {

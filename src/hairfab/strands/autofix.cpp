@@ -57,9 +57,10 @@ void global_orientation(const std::vector<Vec3d>& a, const std::vector<Vec3d>& b
   const std::size_t n = a.size();
   auto lloyd = [&](Vec3d h) {
     for (int round = 0; round < 32; ++round) {
-      parallel_for(0, n, [&](std::size_t i) {
-        flip[i] = (b[i] - h).squaredNorm() < (a[i] - h).squaredNorm();
-      }, 1024);
+      parallel_for(
+          0, n,
+          [&](std::size_t i) { flip[i] = (b[i] - h).squaredNorm() < (a[i] - h).squaredNorm(); },
+          1024);
       Vec3d next = Vec3d::Zero();
       for (std::size_t i = 0; i < n; ++i) next += flip[i] ? b[i] : a[i];
       next /= double(n);
@@ -109,7 +110,6 @@ void choose_roots(std::size_t ns, const std::vector<char>& keep_strand,
     global_orientation(a, b, flip);
   }
 
-
   // Step 2: individual strands.
   std::vector<Vec3f> roots(n);
   auto collect_roots = [&] {
@@ -118,11 +118,14 @@ void choose_roots(std::size_t ns, const std::vector<char>& keep_strand,
   collect_roots();
   const std::size_t probes = std::min<std::size_t>(128, n);
   std::vector<float> nn(probes, std::numeric_limits<float>::infinity());
-  parallel_for(0, probes, [&](std::size_t t) {
-    const std::size_t i = t * n / probes;
-    for (std::size_t j = 0; j < n; ++j)
-      if (j != i) nn[t] = std::min(nn[t], (roots[j] - roots[i]).norm());
-  }, 8);
+  parallel_for(
+      0, probes,
+      [&](std::size_t t) {
+        const std::size_t i = t * n / probes;
+        for (std::size_t j = 0; j < n; ++j)
+          if (j != i) nn[t] = std::min(nn[t], (roots[j] - roots[i]).norm());
+      },
+      8);
   std::nth_element(nn.begin(), nn.begin() + probes / 2, nn.end());
   const float spacing = nn[probes / 2];
   const float reach = 8.f * spacing;
@@ -144,11 +147,14 @@ void choose_roots(std::size_t ns, const std::vector<char>& keep_strand,
         });
         return best.back();
       };
-      parallel_for(0, n, [&](std::size_t i) {
-        const Vec3f root = roots[i], tip = (flip[i] ? a[i] : b[i]).cast<float>();
-        const float at_root = kth_distance(root, i), at_tip = kth_distance(tip, i);
-        next[i] = at_tip < 0.5f * at_root ? !flip[i] : flip[i];
-      }, 256);
+      parallel_for(
+          0, n,
+          [&](std::size_t i) {
+            const Vec3f root = roots[i], tip = (flip[i] ? a[i] : b[i]).cast<float>();
+            const float at_root = kth_distance(root, i), at_tip = kth_distance(tip, i);
+            next[i] = at_tip < 0.5f * at_root ? !flip[i] : flip[i];
+          },
+          256);
       if (next == flip) break;
       flip = next;
       collect_roots();

@@ -38,10 +38,10 @@ namespace hairfab {
 enum class RootOrder { kKeep, kAuto };
 
 struct AutofixOptions {
-  float epsilon = 0;                         // duplicate distance in strand units, >= 0 (0: exact duplicates)
-  bool drop_short_strands = true;            // drop strands left with a single point
-  RootOrder root_order = RootOrder::kAuto;   // reorder strands root first
-  const MeshDistance* scalp = nullptr;       // optional head/scalp: roots are the ends nearer it
+  float epsilon = 0;               // duplicate distance in strand units, >= 0 (0: exact duplicates)
+  bool drop_short_strands = true;  // drop strands left with a single point
+  RootOrder root_order = RootOrder::kAuto;  // reorder strands root first
+  const MeshDistance* scalp = nullptr;      // optional head/scalp: roots are the ends nearer it
 
   void validate() const;
 };

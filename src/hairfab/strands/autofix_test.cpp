@@ -72,8 +72,8 @@ TEST(AutofixTest, DropsNonFiniteAndDuplicatePointsAndShortStrands) {
   const float nan = std::nanf(""), inf = INFINITY;
   s.add_strand(std::vector<Vec3f>{Vec3f(0, 0, 0), Vec3f(nan, 0, 0), Vec3f(1, 0, 0), Vec3f(1, 0, 0),
                                   Vec3f(2, 0, 0)});
-  s.add_strand(std::vector<Vec3f>{Vec3f(5, 5, 5), Vec3f(5, 5, 5)});       // collapses to one point
-  s.add_strand(std::vector<Vec3f>{Vec3f(inf, 0, 0), Vec3f(0, nan, 0)});   // nothing left
+  s.add_strand(std::vector<Vec3f>{Vec3f(5, 5, 5), Vec3f(5, 5, 5)});      // collapses to one point
+  s.add_strand(std::vector<Vec3f>{Vec3f(inf, 0, 0), Vec3f(0, nan, 0)});  // nothing left
   s.add_strand(std::vector<Vec3f>{Vec3f(0, 1, 0), Vec3f(0, 1.0005f, 0), Vec3f(0, 2, 0)});
   s.thickness = {0.1f, 0.2f, -0.3f, 0.4f, nan, 1, 1, 1, 1, 1, 1, 1};
   s.colors.assign(s.num_points(), Vec3f(0.5f, 2.f, -1.f));
@@ -134,7 +134,8 @@ std::size_t reverse_some(Strands& s, int pct, std::uint64_t seed) {
 
 std::size_t wrong_roots(const Strands& fixed, const Strands& good) {
   std::size_t wrong = 0;
-  for (std::size_t i = 0; i < good.num_strands(); ++i) wrong += !(fixed.strand(i)[0] == good.strand(i)[0]);
+  for (std::size_t i = 0; i < good.num_strands(); ++i)
+    wrong += !(fixed.strand(i)[0] == good.strand(i)[0]);
   return wrong;
 }
 

@@ -25,15 +25,24 @@ constexpr std::array<std::pair<FilterKey, std::string_view>, 9> kKeyNames{{
 
 double key_value(const StrandMeasures& m, FilterKey key) {
   switch (key) {
-    case FilterKey::kLength: return m.length;
-    case FilterKey::kNumPoints: return static_cast<double>(m.num_points);
-    case FilterKey::kNumSegments: return static_cast<double>(m.num_segments);
-    case FilterKey::kMeanCurvature: return m.mean_curvature;
-    case FilterKey::kMaxCurvature: return m.max_curvature;
-    case FilterKey::kMaxTurningAngle: return m.max_turning_angle;
-    case FilterKey::kTurningAngleSum: return m.turning_angle_sum;
-    case FilterKey::kMinSegmentLength: return m.min_segment_length;
-    case FilterKey::kMaxSegmentLength: return m.max_segment_length;
+    case FilterKey::kLength:
+      return m.length;
+    case FilterKey::kNumPoints:
+      return static_cast<double>(m.num_points);
+    case FilterKey::kNumSegments:
+      return static_cast<double>(m.num_segments);
+    case FilterKey::kMeanCurvature:
+      return m.mean_curvature;
+    case FilterKey::kMaxCurvature:
+      return m.max_curvature;
+    case FilterKey::kMaxTurningAngle:
+      return m.max_turning_angle;
+    case FilterKey::kTurningAngleSum:
+      return m.turning_angle_sum;
+    case FilterKey::kMinSegmentLength:
+      return m.min_segment_length;
+    case FilterKey::kMaxSegmentLength:
+      return m.max_segment_length;
   }
   return 0;
 }
@@ -60,7 +69,8 @@ void FilterOptions::validate() const {
 
 std::vector<double> strand_key_values(const Strands& strands, FilterKey key) {
   std::vector<double> v(strands.num_strands());
-  parallel_for(0, v.size(), [&](std::size_t s) { v[s] = key_value(measure_strand(strands.strand(s)), key); });
+  parallel_for(0, v.size(),
+               [&](std::size_t s) { v[s] = key_value(measure_strand(strands.strand(s)), key); });
   return v;
 }
 

@@ -33,16 +33,16 @@ std::string_view filter_key_name(FilterKey key);
 std::optional<FilterKey> parse_filter_key(std::string_view name);
 
 struct FilterOptions {
-  FilterKey key = FilterKey::kLength;                  // the measure compared
+  FilterKey key = FilterKey::kLength;                     // the measure compared
   double min = -std::numeric_limits<double>::infinity();  // inclusive lower bound
   double max = std::numeric_limits<double>::infinity();   // inclusive upper bound, >= min
-  bool invert = false;                                 // drop the strands in range instead
+  bool invert = false;                                    // drop the strands in range instead
 
   void validate() const;
 };
 
 struct FilterResult {
-  Strands strands;               // the kept strands, original order, attributes follow
+  Strands strands;                  // the kept strands, original order, attributes follow
   std::vector<std::uint32_t> kept;  // indices of kept input strands, ascending
   std::size_t num_kept = 0;
   std::size_t num_dropped = 0;

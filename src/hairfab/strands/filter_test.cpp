@@ -37,7 +37,8 @@ TEST(FilterTest, KeepsExactlyTheStrandsInRange) {
   for (std::size_t s = 0; s < 4; ++s) EXPECT_EQ(r.strands.strand_size(s), s + 4);  // lengths 3..6
   EXPECT_EQ(r.strands.thickness.size(), r.strands.num_points());
 
-  const FilterResult inv = filter_strands(in, {.key = FilterKey::kLength, .min = 3, .max = 6, .invert = true});
+  const FilterResult inv =
+      filter_strands(in, {.key = FilterKey::kLength, .min = 3, .max = 6, .invert = true});
   EXPECT_EQ(inv.num_kept, 6u);
   EXPECT_EQ(inv.num_dropped, 4u);
 
@@ -53,17 +54,18 @@ TEST(FilterTest, TurningAngleAndCurvatureKeys) {
   const FilterResult r = filter_strands(in, {.key = FilterKey::kMaxTurningAngle, .max = 60.5});
   EXPECT_EQ(r.kept, (std::vector<std::uint32_t>{0, 1, 2}));
   // Unit segments: curvature = angle in radians.
-  const FilterResult c = filter_strands(in, {.key = FilterKey::kMeanCurvature, .min = M_PI / 2 - 1e-6});
+  const FilterResult c =
+      filter_strands(in, {.key = FilterKey::kMeanCurvature, .min = M_PI / 2 - 1e-6});
   EXPECT_EQ(c.kept, (std::vector<std::uint32_t>{3, 4}));
   const auto v = strand_key_values(in, FilterKey::kTurningAngleSum);
   EXPECT_NEAR(v[1], 30.0, 1e-4);
 }
 
 TEST(FilterTest, KeyNamesRoundTrip) {
-  for (FilterKey k : {FilterKey::kLength, FilterKey::kNumPoints, FilterKey::kNumSegments,
-                      FilterKey::kMeanCurvature, FilterKey::kMaxCurvature, FilterKey::kMaxTurningAngle,
-                      FilterKey::kTurningAngleSum, FilterKey::kMinSegmentLength,
-                      FilterKey::kMaxSegmentLength})
+  for (FilterKey k :
+       {FilterKey::kLength, FilterKey::kNumPoints, FilterKey::kNumSegments,
+        FilterKey::kMeanCurvature, FilterKey::kMaxCurvature, FilterKey::kMaxTurningAngle,
+        FilterKey::kTurningAngleSum, FilterKey::kMinSegmentLength, FilterKey::kMaxSegmentLength})
     EXPECT_EQ(parse_filter_key(filter_key_name(k)), k);
   EXPECT_FALSE(parse_filter_key("colour").has_value());
 }

@@ -17,7 +17,8 @@ struct StrandCount {
 };
 
 void check_units(const Strands& s, const MeshDistance& head) {
-  if (s.unit != LengthUnit::kUnknown && head.unit() != LengthUnit::kUnknown && s.unit != head.unit())
+  if (s.unit != LengthUnit::kUnknown && head.unit() != LengthUnit::kUnknown &&
+      s.unit != head.unit())
     throw InvalidData("penetration: strands are in " + std::string(unit_name(s.unit)) +
                       " but the head mesh is in " + std::string(unit_name(head.unit())) +
                       "; convert one of them first");
@@ -105,9 +106,10 @@ PenetrationReport run(S& strands, const MeshDistance& head, const PenetrationOpt
   const float diag = (head.bounds_max() - head.bounds_min()).norm();
   const float push_eps = std::max(1e-6f * diag, 1e-30f);
   std::vector<StrandCount> counts(ns);
-  parallel_for(0, ns, [&](std::size_t s) {
-    counts[s] = process_strand(strands.strand(s), head, opt, push_eps);
-  }, 16);
+  parallel_for(
+      0, ns,
+      [&](std::size_t s) { counts[s] = process_strand(strands.strand(s), head, opt, push_eps); },
+      16);
   PenetrationReport r;
   for (std::size_t s = 0; s < ns; ++s) {
     const StrandCount& c = counts[s];
@@ -127,7 +129,8 @@ PenetrationReport run(S& strands, const MeshDistance& head, const PenetrationOpt
 }  // namespace
 
 void PenetrationOptions::validate() const {
-  if (!(margin >= 0) || !std::isfinite(margin)) throw InvalidArgument("margin", "must be finite and >= 0");
+  if (!(margin >= 0) || !std::isfinite(margin))
+    throw InvalidArgument("margin", "must be finite and >= 0");
   if (!(strand_fraction >= 0 && strand_fraction < 1))
     throw InvalidArgument("strand_fraction", "must be in [0, 1)");
   if (max_iterations < 1 || max_iterations > 100)

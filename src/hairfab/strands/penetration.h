@@ -19,22 +19,23 @@
 namespace hairfab {
 
 struct PenetrationOptions {
-  float margin = 0;            // clearance in mesh units, >= 0: closer points count (and are pushed to it)
+  float margin = 0;  // clearance in mesh units, >= 0: closer points count (and are pushed to it)
   bool skip_root = true;       // ignore the first point of each strand (roots sit on the scalp)
-  double strand_fraction = 0;  // a strand is affected when more than this share of its tested points penetrate, in [0, 1)
+  double strand_fraction = 0;  // a strand is affected when more than this share of its tested
+                               // points penetrate, in [0, 1)
   int max_iterations = 8;      // push-out: re-test and push again at most this often, in [1, 100]
 
   void validate() const;
 };
 
 struct PenetrationReport {
-  std::size_t num_points_tested = 0;          // points considered (roots excluded with skip_root)
-  std::size_t num_points_inside = 0;          // signed distance < 0
-  std::size_t num_points_within_margin = 0;   // 0 <= signed distance < margin
+  std::size_t num_points_tested = 0;         // points considered (roots excluded with skip_root)
+  std::size_t num_points_inside = 0;         // signed distance < 0
+  std::size_t num_points_within_margin = 0;  // 0 <= signed distance < margin
   std::size_t num_strands_affected = 0;
   std::vector<std::uint32_t> affected_strands;  // ascending
-  float max_depth = 0;                        // deepest point below the surface, >= 0
-  std::size_t num_points_moved = 0;           // push_out_penetrations only
+  float max_depth = 0;                          // deepest point below the surface, >= 0
+  std::size_t num_points_moved = 0;             // push_out_penetrations only
 };
 
 // Throws InvalidData when strands and head have different known units.

@@ -82,7 +82,8 @@ bool compass_walk(std::span<const Vec3f> pts, double d, std::size_t steps,
 // regula falsi on g(d) = |tip - q_{n-1}(d)| - d, which is <= 0 at d = L / n
 // because chords never exceed arcs). Falls back to arc-length spacing when
 // no bracket is found (e.g. a strand whose tip returns onto its root).
-void chord_params(std::span<const Vec3f> pts, std::size_t n, double L, std::vector<CurveParam>& out) {
+void chord_params(std::span<const Vec3f> pts, std::size_t n, double L,
+                  std::vector<CurveParam>& out) {
   const Vec3d tip = pts.back().cast<double>();
   auto g = [&](double d) {
     Vec3d q;
@@ -252,8 +253,9 @@ Strands resample(const Strands& in, const ResampleOptions& opt) {
         if (co) out.colors[o] = in.colors[src];
         continue;
       }
-      out.points[o] = (in.points[a].cast<double>() +
-                       u * (in.points[b] - in.points[a]).cast<double>()).cast<float>();
+      out.points[o] =
+          (in.points[a].cast<double>() + u * (in.points[b] - in.points[a]).cast<double>())
+              .cast<float>();
       if (th) out.thickness[o] = lerp(in.thickness[a], in.thickness[b], u);
       if (tr) out.transparency[o] = lerp(in.transparency[a], in.transparency[b], u);
       if (co) out.colors[o] = lerp<Vec3f>(in.colors[a], in.colors[b], u);

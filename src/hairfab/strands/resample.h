@@ -24,13 +24,13 @@ enum class ResampleMode { kSegmentLength, kPointCount };
 enum class ResampleSpacing { kArcLength, kChord };
 
 struct ResampleOptions {
-  ResampleMode mode = ResampleMode::kSegmentLength;      // what the target below is
-  double segment_length = 0.1;      // kSegmentLength: target segment length in strand units, > 0
-  std::size_t min_segments = 1;     // kSegmentLength: at least this many segments per strand, >= 1
-  std::size_t num_points = 32;      // kPointCount: points per strand, in [2, max_points_per_strand]
+  ResampleMode mode = ResampleMode::kSegmentLength;  // what the target below is
+  double segment_length = 0.1;   // kSegmentLength: target segment length in strand units, > 0
+  std::size_t min_segments = 1;  // kSegmentLength: at least this many segments per strand, >= 1
+  std::size_t num_points = 32;   // kPointCount: points per strand, in [2, max_points_per_strand]
   ResampleSpacing spacing = ResampleSpacing::kArcLength;  // where the new points go
-  std::size_t max_points_per_strand = 100000;  // cap bounding memory, in [2, 2^24]
-  std::size_t max_total_points = 200000000;    // the result may not exceed this (memory), >= 1
+  std::size_t max_points_per_strand = 100000;             // cap bounding memory, in [2, 2^24]
+  std::size_t max_total_points = 200000000;  // the result may not exceed this (memory), >= 1
 
   void validate() const;
 };

@@ -18,8 +18,10 @@ constexpr std::size_t kMaxTaps = 256;  // Gaussian window: at most this many poi
 void laplacian_pass(std::vector<Vec3d>& p, std::vector<Vec3d>& tmp, double lambda, bool fix_tip) {
   const std::size_t n = p.size();
   tmp = p;
-  for (std::size_t i = 1; i + 1 < n; ++i) tmp[i] = p[i] + lambda * (0.5 * (p[i - 1] + p[i + 1]) - p[i]);
-  if (!fix_tip && n >= 3) tmp[n - 1] = p[n - 1] - 0.5 * lambda * (p[n - 1] - 2.0 * p[n - 2] + p[n - 3]);
+  for (std::size_t i = 1; i + 1 < n; ++i)
+    tmp[i] = p[i] + lambda * (0.5 * (p[i - 1] + p[i + 1]) - p[i]);
+  if (!fix_tip && n >= 3)
+    tmp[n - 1] = p[n - 1] - 0.5 * lambda * (p[n - 1] - 2.0 * p[n - 2] + p[n - 3]);
   p.swap(tmp);
 }
 
@@ -56,8 +58,8 @@ void gaussian_pass(std::vector<Vec3d>& p, std::vector<Vec3d>& tmp, double sigma,
     }
     // Odd reflection about a fixed tip: 2 p_n - p_k at arc 2 L - s_k.
     if (fix_tip)
-      for (std::size_t k = n - 1; k-- > 0 && (2 * L - s[k]) <= s[i] + reach &&
-                                  2 * (n - 1) - k - i <= W;) {
+      for (std::size_t k = n - 1;
+           k-- > 0 && (2 * L - s[k]) <= s[i] + reach && 2 * (n - 1) - k - i <= W;) {
         const double dk = 2 * L - s[k] - s[i];
         const double w = kernel(dk);
         acc += w * (2.0 * p[n - 1] - p[k]);

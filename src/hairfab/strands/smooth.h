@@ -25,11 +25,12 @@ enum class SmoothMethod { kLaplacian, kGaussian };
 
 struct SmoothOptions {
   SmoothMethod method = SmoothMethod::kLaplacian;  // which filter
-  int iterations = 10;             // number of passes, in [0, 10000]
-  double strength = 0.5;           // kLaplacian: step size lambda, in (0, 1]
-  double sigma = 0;                // kGaussian: std dev in strand units; 0 = 2x each strand's mean segment length
-  bool fix_tip = false;            // keep the last point of each strand fixed too
-  bool preserve_segment_lengths = false;  // restore original segment lengths (moves the tip; not with fix_tip)
+  int iterations = 10;                             // number of passes, in [0, 10000]
+  double strength = 0.5;                           // kLaplacian: step size lambda, in (0, 1]
+  double sigma = 0;  // kGaussian: std dev in strand units; 0 = 2x each strand's mean segment length
+  bool fix_tip = false;  // keep the last point of each strand fixed too
+  bool preserve_segment_lengths =
+      false;  // restore original segment lengths (moves the tip; not with fix_tip)
 
   void validate() const;
 };

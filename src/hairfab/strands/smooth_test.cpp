@@ -21,7 +21,8 @@ Strands noisy_helices(std::size_t n, std::uint64_t seed) {
 
 double mean_curvature(const Strands& s) {
   double sum = 0;
-  for (std::size_t i = 0; i < s.num_strands(); ++i) sum += measure_strand(s.strand(i)).mean_curvature;
+  for (std::size_t i = 0; i < s.num_strands(); ++i)
+    sum += measure_strand(s.strand(i)).mean_curvature;
   return sum / double(s.num_strands());
 }
 
@@ -66,7 +67,8 @@ TEST(SmoothTest, FixedTipStaysAndStraightLinesStayStraight) {
   SmoothOptions opt;
   opt.fix_tip = true;
   const Strands out = smooth_strands(in, opt);
-  for (std::size_t s = 0; s < in.num_strands(); ++s) EXPECT_EQ(out.strand(s).back(), in.strand(s).back());
+  for (std::size_t s = 0; s < in.num_strands(); ++s)
+    EXPECT_EQ(out.strand(s).back(), in.strand(s).back());
 }
 
 TEST(SmoothTest, WideGaussianStaysBoundedAndFinite) {
@@ -109,8 +111,10 @@ TEST(SmoothTest, BadOptionsThrow) {
   EXPECT_THROW(smooth_strands(in, {.iterations = 10001}), InvalidArgument);
   EXPECT_THROW(smooth_strands(in, {.strength = 0}), InvalidArgument);
   EXPECT_THROW(smooth_strands(in, {.strength = 1.5}), InvalidArgument);
-  EXPECT_THROW(smooth_strands(in, {.method = SmoothMethod::kGaussian, .sigma = -1}), InvalidArgument);
-  EXPECT_THROW(smooth_strands(in, {.fix_tip = true, .preserve_segment_lengths = true}), InvalidArgument);
+  EXPECT_THROW(smooth_strands(in, {.method = SmoothMethod::kGaussian, .sigma = -1}),
+               InvalidArgument);
+  EXPECT_THROW(smooth_strands(in, {.fix_tip = true, .preserve_segment_lengths = true}),
+               InvalidArgument);
 }
 
 }  // namespace

@@ -212,8 +212,8 @@ std::string format_strand_stats(const StrandStats& st, LengthUnit display) {
   out += format_line("strands                  %zu", st.num_strands);
   out += format_line("points                   %zu", st.num_points);
   out += format_line("segments                 %zu", st.num_segments);
-  out += format_line("points per strand        min %zu  max %zu  mean %.2f", st.min_points_per_strand,
-                     st.max_points_per_strand, st.mean_points_per_strand);
+  out += format_line("points per strand        min %zu  max %zu  mean %.2f",
+                     st.min_points_per_strand, st.max_points_per_strand, st.mean_points_per_strand);
   out += format_line("total length             %.6g %s", st.total_length * scale, u);
   out += format_line("bounding box             (%.5g, %.5g, %.5g) - (%.5g, %.5g, %.5g) %s",
                      st.bbox_min.x() * scale, st.bbox_min.y() * scale, st.bbox_min.z() * scale,
@@ -225,12 +225,14 @@ std::string format_strand_stats(const StrandStats& st, LengthUnit display) {
   out += distribution_row("mean turning angle [deg]", st.mean_turning_angle, 1.0);
   out += format_line("curvature [1/%s]          mean %.5g  max %.5g", u, st.mean_curvature / scale,
                      st.max_curvature / scale);
-  out += format_line("degenerate strands       %zu (fewer than 2 points)", st.num_degenerate_strands);
+  out +=
+      format_line("degenerate strands       %zu (fewer than 2 points)", st.num_degenerate_strands);
   out += format_line("zero-length segments     %zu", st.num_zero_length_segments);
   out += format_line("non-finite points        %zu", st.num_non_finite_points);
-  out += format_line("attributes               thickness %s, transparency %s, colors %s, root uv %s",
-                     st.has_thickness ? "yes" : "no", st.has_transparency ? "yes" : "no",
-                     st.has_colors ? "yes" : "no", st.has_root_uv ? "yes" : "no");
+  out +=
+      format_line("attributes               thickness %s, transparency %s, colors %s, root uv %s",
+                  st.has_thickness ? "yes" : "no", st.has_transparency ? "yes" : "no",
+                  st.has_colors ? "yes" : "no", st.has_root_uv ? "yes" : "no");
   out += format_line("unit                     %s", std::string(unit_name(st.unit)).c_str());
   return out;
 }

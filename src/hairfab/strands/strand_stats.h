@@ -32,17 +32,17 @@ Distribution summarize(std::span<double> values);
 // Per-strand measures, in the strands' unit (angles in degrees).
 struct StrandMeasures {
   std::size_t num_points = 0;
-  std::size_t num_segments = 0;         // num_points - 1 (0 for empty strands)
-  double length = 0;                    // polyline arc length
-  double min_segment_length = 0;        // 0 when the strand has no segment
+  std::size_t num_segments = 0;   // num_points - 1 (0 for empty strands)
+  double length = 0;              // polyline arc length
+  double min_segment_length = 0;  // 0 when the strand has no segment
   double max_segment_length = 0;
   std::size_t num_zero_length_segments = 0;
-  std::size_t num_curvature_points = 0; // interior points with a defined angle
-  double mean_curvature = 0;            // 1/unit, over those points (0 if none)
-  double max_curvature = 0;             // 1/unit
-  double mean_turning_angle = 0;        // degrees, over those points
-  double max_turning_angle = 0;         // degrees
-  double turning_angle_sum = 0;         // degrees
+  std::size_t num_curvature_points = 0;  // interior points with a defined angle
+  double mean_curvature = 0;             // 1/unit, over those points (0 if none)
+  double max_curvature = 0;              // 1/unit
+  double mean_turning_angle = 0;         // degrees, over those points
+  double max_turning_angle = 0;          // degrees
+  double turning_angle_sum = 0;          // degrees
 };
 
 // Measures one strand (points root first).
@@ -61,12 +61,12 @@ struct StrandStats {
   Distribution segment_length;  // over all segments
   double total_length = 0;      // sum of strand lengths
   Vec3f bbox_min = Vec3f::Zero(), bbox_max = Vec3f::Zero();  // of all finite points
-  double mean_curvature = 0;    // 1/unit, over all interior points with a defined angle
-  double max_curvature = 0;     // 1/unit
-  Distribution mean_turning_angle;  // per-strand mean turning angle, degrees
-  std::size_t num_degenerate_strands = 0;     // fewer than 2 points
+  double mean_curvature = 0;               // 1/unit, over all interior points with a defined angle
+  double max_curvature = 0;                // 1/unit
+  Distribution mean_turning_angle;         // per-strand mean turning angle, degrees
+  std::size_t num_degenerate_strands = 0;  // fewer than 2 points
   std::size_t num_zero_length_segments = 0;
-  std::size_t num_non_finite_points = 0;      // NaN/Inf points (ignored by the measures)
+  std::size_t num_non_finite_points = 0;  // NaN/Inf points (ignored by the measures)
   bool has_thickness = false, has_transparency = false, has_colors = false, has_root_uv = false;
   LengthUnit unit = LengthUnit::kUnknown;
 };
@@ -78,7 +78,8 @@ StrandStats compute_strand_stats(const Strands& strands);
 
 // Multi-line human-readable table. Lengths are shown in `display` (converted
 // from stats.unit when both are known; otherwise in the strands' own unit).
-std::string format_strand_stats(const StrandStats& stats, LengthUnit display = LengthUnit::kUnknown);
+std::string format_strand_stats(const StrandStats& stats,
+                                LengthUnit display = LengthUnit::kUnknown);
 
 // Flat (name, value) list for JSON output, e.g. ("strand_length.mean", 12.3).
 // Lengths in the strands' unit, curvature in 1/unit, angles in degrees,

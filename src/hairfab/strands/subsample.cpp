@@ -73,13 +73,16 @@ std::vector<std::uint32_t> sample_elimination(const std::vector<Vec3f>& p, std::
       n - 1, static_cast<std::size_t>(std::ceil(3.63 * double(n) / double(m))));
   const std::size_t probes = std::min<std::size_t>(128, n);
   std::vector<float> kth(probes);
-  parallel_for(0, probes, [&](std::size_t t) {
-    const std::size_t i = t * n / probes;
-    std::vector<float> d(n);
-    for (std::size_t j = 0; j < n; ++j) d[j] = (p[j] - p[i]).squaredNorm();
-    std::nth_element(d.begin(), d.begin() + k, d.end());  // d[0] is the point itself
-    kth[t] = std::sqrt(d[k]);
-  }, 8);
+  parallel_for(
+      0, probes,
+      [&](std::size_t t) {
+        const std::size_t i = t * n / probes;
+        std::vector<float> d(n);
+        for (std::size_t j = 0; j < n; ++j) d[j] = (p[j] - p[i]).squaredNorm();
+        std::nth_element(d.begin(), d.begin() + k, d.end());  // d[0] is the point itself
+        kth[t] = std::sqrt(d[k]);
+      },
+      8);
   std::nth_element(kth.begin(), kth.begin() + probes / 2, kth.end());
   const float R = kth[probes / 2];
   if (!(R > 0) || !std::isfinite(R)) return random_subset(n, m, seed);
@@ -167,7 +170,8 @@ std::vector<std::uint32_t> subsample_indices(const Strands& strands, const Subsa
   if (m == 0) return {};
   if (opt.method == SubsampleMethod::kRandom) return random_subset(n, m, opt.seed);
   const std::vector<Vec3f> roots = roots_of(strands);
-  if (double(m) * double(m) <= 4.0 * double(n) || n <= 64) return farthest_points(roots, m, opt.seed);
+  if (double(m) * double(m) <= 4.0 * double(n) || n <= 64)
+    return farthest_points(roots, m, opt.seed);
   return sample_elimination(roots, m, opt.seed);
 }
 
@@ -178,11 +182,13 @@ Strands subsample(const Strands& strands, const SubsampleOptions& options) {
   return strands.select(keep);
 }
 
-Strands select_strands(const Strands& strands, std::span<const std::uint32_t> indices, bool exclude) {
+Strands select_strands(const Strands& strands, std::span<const std::uint32_t> indices,
+                       bool exclude) {
   std::vector<bool> keep(strands.num_strands(), exclude);
   for (std::uint32_t i : indices) {
     if (i >= strands.num_strands())
-      throw InvalidArgument("indices", "strand index " + std::to_string(i) + " is out of range [0, " +
+      throw InvalidArgument("indices", "strand index " + std::to_string(i) +
+                                           " is out of range [0, " +
                                            std::to_string(strands.num_strands()) + ")");
     keep[i] = !exclude;
   }

@@ -27,16 +27,17 @@ enum class SubsampleMethod { kSpread, kRandom, kEveryKth };
 
 struct SubsampleOptions {
   SubsampleMethod method = SubsampleMethod::kSpread;  // how strands are chosen
-  std::size_t count = 0;      // kSpread/kRandom: strands to keep (clamped to #S); 0 = use fraction
-  double fraction = 0.1;      // kSpread/kRandom: share to keep when count is 0, in (0, 1]
-  std::size_t every = 2;      // kEveryKth: keep every k-th strand, k >= 1
-  std::uint64_t seed = 1;     // random choices (start point, tie breaks, kRandom)
+  std::size_t count = 0;   // kSpread/kRandom: strands to keep (clamped to #S); 0 = use fraction
+  double fraction = 0.1;   // kSpread/kRandom: share to keep when count is 0, in (0, 1]
+  std::size_t every = 2;   // kEveryKth: keep every k-th strand, k >= 1
+  std::uint64_t seed = 1;  // random choices (start point, tie breaks, kRandom)
 
   void validate() const;
 };
 
 // Indices of the strands to keep, ascending.
-std::vector<std::uint32_t> subsample_indices(const Strands& strands, const SubsampleOptions& options);
+std::vector<std::uint32_t> subsample_indices(const Strands& strands,
+                                             const SubsampleOptions& options);
 // The kept strands (attributes follow).
 Strands subsample(const Strands& strands, const SubsampleOptions& options = {});
 

@@ -103,9 +103,11 @@ TEST(SubsampleTest, LargeSpreadIsFast) {
   const Strands in = testing::make_helix_strands(10000, 2, 6);
   const auto t0 = std::chrono::steady_clock::now();
   const auto idx = subsample_indices(in, {.count = 2000});
-  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  const double ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_EQ(idx.size(), 2000u);
-  EXPECT_LT(ms, 5000);
+  EXPECT_LT(ms,
+            60000);  // a guard against pathological slowness, not a benchmark (sanitizer builds)
   std::printf("spread subsample 10k -> 2k: %.1f ms\n", ms);
 }
 

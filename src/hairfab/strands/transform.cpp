@@ -21,7 +21,8 @@ void check_affine(const Eigen::Matrix4d& m) {
 }  // namespace
 
 void TransformOptions::validate() const {
-  if (!std::isfinite(scale) || scale == 0) throw InvalidArgument("scale", "must be finite and != 0");
+  if (!std::isfinite(scale) || scale == 0)
+    throw InvalidArgument("scale", "must be finite and != 0");
   if (!scale_xyz.allFinite() || (scale_xyz.array() == 0).any())
     throw InvalidArgument("scale_xyz", "each factor must be finite and != 0");
   if (!euler_degrees.allFinite()) throw InvalidArgument("euler_degrees", "must be finite");
@@ -49,7 +50,8 @@ Eigen::Matrix4d transform_matrix(const TransformOptions& o) {
 
 Eigen::Matrix4d matrix_from_row_major(std::span<const double> v) {
   if (v.size() != 16)
-    throw InvalidArgument("matrix", "needs 16 numbers (row-major 4x4), got " + std::to_string(v.size()));
+    throw InvalidArgument("matrix",
+                          "needs 16 numbers (row-major 4x4), got " + std::to_string(v.size()));
   Eigen::Matrix4d m;
   for (int r = 0; r < 4; ++r)
     for (int c = 0; c < 4; ++c) m(r, c) = v[4 * r + c];
@@ -62,9 +64,10 @@ Strands transform_strands(const Strands& in, const Eigen::Matrix4d& m) {
   Strands out = in;
   const Eigen::Matrix3d a = m.topLeftCorner<3, 3>();
   const Eigen::Vector3d t = m.topRightCorner<3, 1>();
-  parallel_for(0, out.points.size(), [&](std::size_t i) {
-    out.points[i] = (a * in.points[i].cast<double>() + t).cast<float>();
-  }, 4096);
+  parallel_for(
+      0, out.points.size(),
+      [&](std::size_t i) { out.points[i] = (a * in.points[i].cast<double>() + t).cast<float>(); },
+      4096);
   const float k = static_cast<float>(std::cbrt(std::abs(a.determinant())));
   if (k != 1.f)
     for (float& th : out.thickness) th *= k;
@@ -76,13 +79,15 @@ Strands transform_strands(const Strands& strands, const TransformOptions& option
 }
 
 void convert_units(Strands& s, LengthUnit to) {
-  if (to == LengthUnit::kUnknown) throw InvalidArgument("to", "target unit must be mm, cm, m or in");
+  if (to == LengthUnit::kUnknown)
+    throw InvalidArgument("to", "target unit must be mm, cm, m or in");
   if (s.unit == LengthUnit::kUnknown)
     throw InvalidArgument("unit", "the strands' unit is unknown; set it before converting");
   const double f = unit_scale(s.unit, to);
   if (f != 1.0) {
     const float ff = static_cast<float>(f);
-    parallel_for(0, s.points.size(), [&](std::size_t i) { s.points[i] *= ff; }, 4096);
+    parallel_for(
+        0, s.points.size(), [&](std::size_t i) { s.points[i] *= ff; }, 4096);
     for (float& th : s.thickness) th *= ff;
   }
   s.unit = to;

@@ -16,13 +16,14 @@
 namespace hairfab {
 
 struct TransformOptions {
-  double scale = 1.0;                                        // uniform scale factor, finite and != 0
-  Eigen::Vector3d scale_xyz = Eigen::Vector3d::Ones();       // per-axis scale (times `scale`), each != 0
-  Eigen::Vector3d euler_degrees = Eigen::Vector3d::Zero();   // about fixed X, then Y, then Z: R = Rz Ry Rx
-  Eigen::Vector3d rotate_axis = Eigen::Vector3d::UnitZ();    // axis-angle axis (any length > 0)
-  double rotate_degrees = 0;                                 // axis-angle angle, applied after Euler
-  Eigen::Vector3d translate = Eigen::Vector3d::Zero();       // added after scaling and rotation
-  std::optional<Eigen::Matrix4d> matrix = std::nullopt;      // affine matrix applied last
+  double scale = 1.0;                                   // uniform scale factor, finite and != 0
+  Eigen::Vector3d scale_xyz = Eigen::Vector3d::Ones();  // per-axis scale (times `scale`), each != 0
+  Eigen::Vector3d euler_degrees =
+      Eigen::Vector3d::Zero();  // about fixed X, then Y, then Z: R = Rz Ry Rx
+  Eigen::Vector3d rotate_axis = Eigen::Vector3d::UnitZ();  // axis-angle axis (any length > 0)
+  double rotate_degrees = 0;                               // axis-angle angle, applied after Euler
+  Eigen::Vector3d translate = Eigen::Vector3d::Zero();     // added after scaling and rotation
+  std::optional<Eigen::Matrix4d> matrix = std::nullopt;    // affine matrix applied last
 
   void validate() const;
 };

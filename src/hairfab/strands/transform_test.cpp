@@ -13,7 +13,8 @@ namespace {
 TEST(TransformTest, RotationPreservesSegmentLengths) {
   const Strands in = testing::make_helix_strands(20, 30, 1);
   Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
-  m.topLeftCorner<3, 3>() = Eigen::AngleAxisd(1.1, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  m.topLeftCorner<3, 3>() =
+      Eigen::AngleAxisd(1.1, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
   m.topRightCorner<3, 1>() = Eigen::Vector3d(5, -2, 1);
   const Strands out = transform_strands(in, m);
   ASSERT_EQ(out.offsets, in.offsets);
@@ -22,7 +23,8 @@ TEST(TransformTest, RotationPreservesSegmentLengths) {
       EXPECT_NEAR((out.strand(s)[i] - out.strand(s)[i - 1]).norm(),
                   (in.strand(s)[i] - in.strand(s)[i - 1]).norm(), 1e-5);
   EXPECT_EQ(out.thickness.size(), in.thickness.size());
-  for (std::size_t i = 0; i < in.thickness.size(); ++i) EXPECT_NEAR(out.thickness[i], in.thickness[i], 1e-7);
+  for (std::size_t i = 0; i < in.thickness.size(); ++i)
+    EXPECT_NEAR(out.thickness[i], in.thickness[i], 1e-7);
   EXPECT_EQ(out.colors, in.colors);
 }
 
@@ -42,7 +44,7 @@ TEST(TransformTest, OptionsComposeScaleRotateTranslate) {
 
   TransformOptions axis;
   axis.rotate_axis = Eigen::Vector3d(2, 0, 0);  // length does not matter
-  axis.rotate_degrees = 90;                      // y -> z
+  axis.rotate_degrees = 90;                     // y -> z
   EXPECT_TRUE(transform_strands(in, axis).points[1].isApprox(Vec3f(0, 0, 1), 1e-6f));
 
   TransformOptions per_axis;

@@ -29,13 +29,17 @@ std::vector<Vec3d> point_tangents(std::span<const Vec3f> pts) {
   Vec3d last = Vec3d::Zero();
   bool have = false;
   for (std::size_t i = 0; i + 1 < n; ++i) {
-    if (valid[i]) last = seg[i], have = true;
-    else if (have) seg[i] = last;
+    if (valid[i])
+      last = seg[i], have = true;
+    else if (have)
+      seg[i] = last;
   }
   have = false;
   for (std::size_t i = n - 1; i-- > 0;) {
-    if (valid[i]) last = seg[i], have = true;
-    else if (seg[i].isZero() && have) seg[i] = last;
+    if (valid[i])
+      last = seg[i], have = true;
+    else if (seg[i].isZero() && have)
+      seg[i] = last;
   }
   for (auto& d : seg)
     if (d.isZero()) d = Vec3d::UnitZ();  // all points coincide
@@ -61,7 +65,8 @@ Vec3d any_perpendicular(const Vec3d& t) {
 
 void TubifyOptions::validate() const {
   if (sides < 3 || sides > 256) throw InvalidArgument("sides", "must be in [3, 256]");
-  if (!(radius >= 0) || !std::isfinite(radius)) throw InvalidArgument("radius", "must be finite and >= 0");
+  if (!(radius >= 0) || !std::isfinite(radius))
+    throw InvalidArgument("radius", "must be finite and >= 0");
   if (!(min_radius >= 0) || !std::isfinite(min_radius))
     throw InvalidArgument("min_radius", "must be finite and >= 0");
   if (max_vertices < 1) throw InvalidArgument("max_vertices", "must be >= 1");
@@ -86,7 +91,8 @@ TriMesh tubify(const Strands& strands, const TubifyOptions& opt) {
   }
   if (vbeg[ns] > std::numeric_limits<std::uint32_t>::max() || vbeg[ns] > opt.max_vertices)
     throw InvalidArgument("max_vertices", "the tube mesh would have " + std::to_string(vbeg[ns]) +
-                                              " vertices, more than " + std::to_string(opt.max_vertices));
+                                              " vertices, more than " +
+                                              std::to_string(opt.max_vertices));
   TriMesh mesh;
   mesh.unit = strands.unit;
   mesh.positions.resize(vbeg[ns]);
@@ -100,58 +106,65 @@ TriMesh tubify(const Strands& strands, const TubifyOptions& opt) {
     sin_t[j] = std::sin(2.0 * M_PI * double(j) / double(k));
   }
 
-  parallel_for(0, ns, [&](std::size_t s) {
-    if (vbeg[s + 1] == vbeg[s]) return;
-    const auto pts = strands.strand(s);
-    const std::size_t n = pts.size(), v0 = vbeg[s];
-    const std::vector<Vec3d> t = point_tangents(pts);
-    Vec3d normal = any_perpendicular(t[0]);
-    for (std::size_t i = 0; i < n; ++i) {
-      if (i > 0) {
-        // Parallel transport: rotate the normal by the minimal rotation
-        // taking the previous tangent to this one.
-        normal = Eigen::Quaterniond::FromTwoVectors(t[i - 1], t[i]) * normal;
-        normal = normal - t[i] * t[i].dot(normal);
-        normal = normal.norm() > 1e-9 ? Vec3d(normal.normalized()) : any_perpendicular(t[i]);
-      }
-      const Vec3d binormal = t[i].cross(normal);
-      const std::size_t p = strands.begin(s) + i;
-      double r = use_thickness ? 0.5 * strands.thickness[p] : opt.radius;
-      if (!(r >= 0) || !std::isfinite(r)) r = 0;  // bad thickness values: a degenerate ring
-      r = std::max(r, double(opt.min_radius));
-      const Vec3d c = pts[i].cast<double>();
-      for (std::size_t j = 0; j < k; ++j) {
-        const std::size_t v = v0 + i * k + j;
-        mesh.positions[v] = (c + r * (cos_t[j] * normal + sin_t[j] * binormal)).cast<float>();
-        if (colors) mesh.colors[v] = strands.colors[p];
-        if (opt.directions) mesh.directions[v] = t[i].cast<float>();
-      }
-    }
-    const std::size_t root_c = v0 + n * k, tip_c = root_c + 1;
-    mesh.positions[root_c] = pts[0];
-    mesh.positions[tip_c] = pts[n - 1];
-    if (colors) {
-      mesh.colors[root_c] = strands.colors[strands.begin(s)];
-      mesh.colors[tip_c] = strands.colors[strands.end(s) - 1];
-    }
-    if (opt.directions) {
-      mesh.directions[root_c] = t[0].cast<float>();
-      mesh.directions[tip_c] = t[n - 1].cast<float>();
-    }
-    // Rings run counter-clockwise about the tangent, so (a_j, a_j+1, b_j+1)
-    // has normal (T x R) x T = R: outward.
-    std::size_t f = fbeg[s];
-    auto id = [&](std::size_t i, std::size_t j) { return static_cast<std::uint32_t>(v0 + i * k + j % k); };
-    for (std::size_t i = 0; i + 1 < n; ++i)
-      for (std::size_t j = 0; j < k; ++j) {
-        mesh.faces[f++] = {id(i, j), id(i, j + 1), id(i + 1, j + 1)};
-        mesh.faces[f++] = {id(i, j), id(i + 1, j + 1), id(i + 1, j)};
-      }
-    for (std::size_t j = 0; j < k; ++j) {
-      mesh.faces[f++] = {static_cast<std::uint32_t>(root_c), id(0, j + 1), id(0, j)};          // faces -T
-      mesh.faces[f++] = {static_cast<std::uint32_t>(tip_c), id(n - 1, j), id(n - 1, j + 1)};  // faces +T
-    }
-  }, 16);
+  parallel_for(
+      0, ns,
+      [&](std::size_t s) {
+        if (vbeg[s + 1] == vbeg[s]) return;
+        const auto pts = strands.strand(s);
+        const std::size_t n = pts.size(), v0 = vbeg[s];
+        const std::vector<Vec3d> t = point_tangents(pts);
+        Vec3d normal = any_perpendicular(t[0]);
+        for (std::size_t i = 0; i < n; ++i) {
+          if (i > 0) {
+            // Parallel transport: rotate the normal by the minimal rotation
+            // taking the previous tangent to this one.
+            normal = Eigen::Quaterniond::FromTwoVectors(t[i - 1], t[i]) * normal;
+            normal = normal - t[i] * t[i].dot(normal);
+            normal = normal.norm() > 1e-9 ? Vec3d(normal.normalized()) : any_perpendicular(t[i]);
+          }
+          const Vec3d binormal = t[i].cross(normal);
+          const std::size_t p = strands.begin(s) + i;
+          double r = use_thickness ? 0.5 * strands.thickness[p] : opt.radius;
+          if (!(r >= 0) || !std::isfinite(r)) r = 0;  // bad thickness values: a degenerate ring
+          r = std::max(r, double(opt.min_radius));
+          const Vec3d c = pts[i].cast<double>();
+          for (std::size_t j = 0; j < k; ++j) {
+            const std::size_t v = v0 + i * k + j;
+            mesh.positions[v] = (c + r * (cos_t[j] * normal + sin_t[j] * binormal)).cast<float>();
+            if (colors) mesh.colors[v] = strands.colors[p];
+            if (opt.directions) mesh.directions[v] = t[i].cast<float>();
+          }
+        }
+        const std::size_t root_c = v0 + n * k, tip_c = root_c + 1;
+        mesh.positions[root_c] = pts[0];
+        mesh.positions[tip_c] = pts[n - 1];
+        if (colors) {
+          mesh.colors[root_c] = strands.colors[strands.begin(s)];
+          mesh.colors[tip_c] = strands.colors[strands.end(s) - 1];
+        }
+        if (opt.directions) {
+          mesh.directions[root_c] = t[0].cast<float>();
+          mesh.directions[tip_c] = t[n - 1].cast<float>();
+        }
+        // Rings run counter-clockwise about the tangent, so (a_j, a_j+1, b_j+1)
+        // has normal (T x R) x T = R: outward.
+        std::size_t f = fbeg[s];
+        auto id = [&](std::size_t i, std::size_t j) {
+          return static_cast<std::uint32_t>(v0 + i * k + j % k);
+        };
+        for (std::size_t i = 0; i + 1 < n; ++i)
+          for (std::size_t j = 0; j < k; ++j) {
+            mesh.faces[f++] = {id(i, j), id(i, j + 1), id(i + 1, j + 1)};
+            mesh.faces[f++] = {id(i, j), id(i + 1, j + 1), id(i + 1, j)};
+          }
+        for (std::size_t j = 0; j < k; ++j) {
+          mesh.faces[f++] = {static_cast<std::uint32_t>(root_c), id(0, j + 1),
+                             id(0, j)};  // faces -T
+          mesh.faces[f++] = {static_cast<std::uint32_t>(tip_c), id(n - 1, j),
+                             id(n - 1, j + 1)};  // faces +T
+        }
+      },
+      16);
   return mesh;
 }
 

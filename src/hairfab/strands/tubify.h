@@ -19,11 +19,11 @@
 namespace hairfab {
 
 struct TubifyOptions {
-  int sides = 6;            // vertices per ring, in [3, 256]
-  float radius = 0;         // tube radius in strand units; 0 = half the per-point thickness (a diameter)
-  float min_radius = 0;     // lower bound on every ring radius in strand units, >= 0
-  bool colors = true;       // copy strand colors to the vertices when present
-  bool directions = true;   // store the unit strand tangent per vertex (TriMesh::directions)
+  int sides = 6;     // vertices per ring, in [3, 256]
+  float radius = 0;  // tube radius in strand units; 0 = half the per-point thickness (a diameter)
+  float min_radius = 0;    // lower bound on every ring radius in strand units, >= 0
+  bool colors = true;      // copy strand colors to the vertices when present
+  bool directions = true;  // store the unit strand tangent per vertex (TriMesh::directions)
   std::size_t max_vertices = 100000000;  // the mesh may not exceed this (memory), >= 1
 
   void validate() const;

@@ -14,7 +14,8 @@ namespace {
 Strands straight(std::size_t n, float length) {
   Strands s;
   std::vector<Vec3f> pts;
-  for (std::size_t i = 0; i < n; ++i) pts.emplace_back(length * float(i) / float(n - 1), 0.3f, -0.2f);
+  for (std::size_t i = 0; i < n; ++i)
+    pts.emplace_back(length * float(i) / float(n - 1), 0.3f, -0.2f);
   s.add_strand(pts);
   return s;
 }
@@ -73,7 +74,8 @@ TEST(TubifyTest, RadiusFromThicknessAndSkippedStrands) {
   ASSERT_EQ(m.num_vertices(), 5u * 8 + 2);
   for (std::size_t i = 0; i < 5; ++i) {
     const float expect = std::max(0.5f * s.thickness[i], 0.01f);
-    for (int j = 0; j < 8; ++j) EXPECT_NEAR((m.positions[i * 8 + j] - s.points[i]).norm(), expect, 1e-6);
+    for (int j = 0; j < 8; ++j)
+      EXPECT_NEAR((m.positions[i * 8 + j] - s.points[i]).norm(), expect, 1e-6);
   }
   EXPECT_TRUE(MeshTopology(m).is_closed_2_manifold());
   EXPECT_TRUE(m.colors.empty());
@@ -98,7 +100,8 @@ TEST(TubifyTest, BadOptionsThrow) {
   EXPECT_THROW(tubify(s, {.radius = -1}), InvalidArgument);
   EXPECT_THROW(tubify(s, {.radius = NAN}), InvalidArgument);
   EXPECT_EQ(tubify(Strands{}, {.radius = 1}).num_vertices(), 0u);
-  EXPECT_THROW(tubify(s, {.sides = 8, .radius = 1, .max_vertices = 25}), InvalidArgument);  // needs 26
+  EXPECT_THROW(tubify(s, {.sides = 8, .radius = 1, .max_vertices = 25}),
+               InvalidArgument);  // needs 26
   EXPECT_EQ(tubify(s, {.sides = 8, .radius = 1, .max_vertices = 26}).num_vertices(), 26u);
 }
 

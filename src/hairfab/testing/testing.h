@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -137,6 +138,32 @@ inline void expect_bit_flips_are_safe(std::span<const char> bytes,
       return;
     }
   }
+}
+
+// Byte-level helpers for hand-made binary fixtures.
+inline std::span<const char> as_span(const std::string& s) { return {s.data(), s.size()}; }
+template <typename T>
+void put(std::string& bytes, std::size_t at, T value) {
+  std::memcpy(bytes.data() + at, &value, sizeof(T));
+}
+
+// Runs parse on bytes, which must throw an IoError whose message names
+// `source`, a byte offset and contains `needle`; returns it.
+inline IoError expect_binary_io_error(const std::function<void(std::span<const char>)>& parse,
+                                      const std::string& bytes, const std::string& source,
+                                      const std::string& needle) {
+  try {
+    parse(as_span(bytes));
+  } catch (const IoError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(source), std::string::npos) << what;
+    EXPECT_NE(what.find("byte"), std::string::npos) << what;
+    EXPECT_NE(what.find(needle), std::string::npos) << what;
+    EXPECT_TRUE(e.where().byte_offset.has_value());
+    return e;
+  }
+  ADD_FAILURE() << "no IoError for a case expecting '" << needle << "'";
+  return IoError(source, "none");
 }
 
 // Point-for-point comparison of strand geometry within tol (absolute).
