@@ -145,6 +145,21 @@ class LineReader {
   std::uint64_t line_ = 0;
 };
 
+// Allocation-free cursor over the space/tab separated tokens of one line
+// (the hot loop of the text parsers).
+struct Tokens {
+  std::string_view line;
+  std::size_t pos = 0;
+  bool next(std::string_view& tok) {
+    while (pos < line.size() && (line[pos] == ' ' || line[pos] == '\t')) ++pos;
+    if (pos == line.size()) return false;
+    std::size_t start = pos;
+    while (pos < line.size() && line[pos] != ' ' && line[pos] != '\t') ++pos;
+    tok = line.substr(start, pos - start);
+    return true;
+  }
+};
+
 // Splits on spaces/tabs, skipping empty tokens.
 std::vector<std::string_view> split_tokens(std::string_view line);
 

@@ -12,19 +12,6 @@ namespace {
 constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
 constexpr std::string_view kUnitComment = "hairfab unit=";
 
-// Space/tab separated tokens of one line.
-struct Tokens {
-  std::string_view line;
-  std::size_t pos = 0;
-  bool next(std::string_view& tok) {
-    while (pos < line.size() && (line[pos] == ' ' || line[pos] == '\t')) ++pos;
-    if (pos == line.size()) return false;
-    std::size_t start = pos;
-    while (pos < line.size() && line[pos] != ' ' && line[pos] != '\t') ++pos;
-    tok = line.substr(start, pos - start);
-    return true;
-  }
-};
 
 // s in quotes, cut to 40 characters (built piecewise: GCC 12 warns
 // spuriously (-Wrestrict) about chains of string operator+).

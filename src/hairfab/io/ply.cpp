@@ -283,19 +283,6 @@ void read_binary(PlyFile& ply, std::span<const char> bytes, std::size_t data_off
   }
 }
 
-// Next space/tab separated token of a line.
-struct Tokens {
-  std::string_view line;
-  std::size_t pos = 0;
-  bool next(std::string_view& tok) {
-    while (pos < line.size() && (line[pos] == ' ' || line[pos] == '\t')) ++pos;
-    if (pos == line.size()) return false;
-    std::size_t start = pos;
-    while (pos < line.size() && line[pos] != ' ' && line[pos] != '\t') ++pos;
-    tok = line.substr(start, pos - start);
-    return true;
-  }
-};
 
 template <typename T>
 void store(std::vector<unsigned char>& out, std::size_t index, T v) {

@@ -118,18 +118,6 @@ TriMesh parse_binary(std::span<const char> bytes, const std::string& source) {
   return m;
 }
 
-struct Tokens {
-  std::string_view line;
-  std::size_t pos = 0;
-  bool next(std::string_view& tok) {
-    while (pos < line.size() && (line[pos] == ' ' || line[pos] == '\t')) ++pos;
-    if (pos == line.size()) return false;
-    std::size_t start = pos;
-    while (pos < line.size() && line[pos] != ' ' && line[pos] != '\t') ++pos;
-    tok = line.substr(start, pos - start);
-    return true;
-  }
-};
 
 TriMesh parse_ascii(std::span<const char> bytes, const std::string& source) {
   LineReader lines(bytes, source);
