@@ -26,7 +26,7 @@ check help 0 'generate' -- "$HF" help
 check help_cmd 0 '--segment-length' -- "$HF" help resample
 check cmd_help 0 'Tube radius' -- "$HF" tubify --help
 check no_command 2 'hairfab:' -- "$HF"
-check unknown_command 2 'hairfab:' -- "$HF" frobnicate
+check unknown_command 2 'unknown command .frobnicate' -- "$HF" frobnicate
 check help_unknown 2 'unknown command' -- "$HF" help frobnicate
 check missing_file 1 'nope.data' -- "$HF" info "$T/nope.data"
 check bad_extension 2 'extension' -- "$HF" convert "$T/x.abc" -o "$T/y.data"

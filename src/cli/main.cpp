@@ -60,6 +60,16 @@ int main(int argc, char** argv) {
   });
   app.add_subcommand("version", "Print the version")->callback([&] { run = print_version; });
 
+  // CLI11 reports an unknown command as "a subcommand is required"; name it.
+  if (argc > 1 && argv[1][0] != '-') {
+    std::string first = argv[1];
+    bool known = first == "help" || first == "version";
+    for (const auto& c : commands) known = known || c.name == first;
+    if (!known) {
+      std::cerr << "hairfab: unknown command '" << first << "' (see hairfab help)\n";
+      return 2;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

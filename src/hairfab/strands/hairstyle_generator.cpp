@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <string>
 
@@ -56,9 +57,15 @@ constexpr std::size_t kMaxTotalPoints = 50'000'000;
 const HairStyle kStyles[] = {HairStyle::kStraight, HairStyle::kWavy, HairStyle::kCurly,
                              HairStyle::kLong, HairStyle::kShort};
 
+// Shortest readable form (%g) for messages: "2e+06", not "2000000.000000".
+std::string num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
 std::string range_text(double lo, double hi, double value) {
-  return "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
-         std::to_string(value);
+  return "must be in [" + num(lo) + ", " + num(hi) + "], got " + num(value);
 }
 
 void check_range(double value, double lo, double hi, const char* name) {
@@ -68,7 +75,7 @@ void check_range(double value, double lo, double hi, const char* name) {
 void check_positive(double value, double hi, const char* name) {
   if (!(value > 0 && value <= hi))
     throw InvalidArgument(
-        name, "must be in (0, " + std::to_string(hi) + "], got " + std::to_string(value));
+        name, "must be in (0, " + num(hi) + "], got " + num(value));
 }
 
 Vec3f any_perpendicular(const Vec3f& t) {
