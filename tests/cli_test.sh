@@ -70,6 +70,10 @@ check transform_bad 2 'translate' -- "$HF" transform "$T/g.data" --translate 1,x
 check autofix 0 'autofix' -- "$HF" autofix "$T/g.data" -o "$T/a.data"
 check tubify 0 'faces' -- "$HF" tubify "$T/few.obj" --radius 0.05 -o "$T/tubes.ply"
 check tubify_info 0 'closed_2_manifold +true' -- "$HF" info "$T/tubes.ply"
+check check_head 0 'printable' -- "$HF" check "$T/head.obj"
+check check_json 0 '"closed": true' -- "$HF" check --json "$T/head.3mf"
+# Overlapping tubes are the naive baseline's failure (Chen Fig. 2b): not printable.
+check check_tubes 1 'self_intersecting_pairs +[1-9]' -- "$HF" check "$T/tubes.ply"
 check penetration 0 'points inside +0' -- "$HF" penetration "$T/g.data" --head "$T/head.obj"
 check penetration_fix_needs_o 2 'needs -o' -- "$HF" penetration "$T/g.data" --head "$T/head.obj" --fix
 # Hair pushed into the head (scaled to 60%) is found and fixed.

@@ -47,6 +47,7 @@ Command make_transform_command();
 Command make_autofix_command();
 Command make_penetration_command();
 Command make_tubify_command();
+Command make_check_command();
 Command make_generate_command();
 Command make_demo_command();
 
