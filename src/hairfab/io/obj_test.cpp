@@ -12,15 +12,7 @@ namespace {
 
 std::span<const char> as_bytes(const std::string& s) { return testing::as_span(s); }
 
-template <typename F>
-void expect_io_error(F&& f, const std::string& part) {
-  try {
-    f();
-    ADD_FAILURE() << "no error, expected: " << part;
-  } catch (const IoError& e) {
-    EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
-  }
-}
+using testing::expect_io_error;
 
 // Helix strands without the attributes OBJ cannot hold.
 Strands make_strands(std::size_t n = 5, std::size_t points = 8) {

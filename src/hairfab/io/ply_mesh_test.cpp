@@ -35,15 +35,7 @@ TriMesh make_fixture() {
   return m;
 }
 
-template <typename F>
-void expect_io_error(F&& f, const std::string& part) {
-  try {
-    f();
-    ADD_FAILURE() << "no error, expected: " << part;
-  } catch (const IoError& e) {
-    EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
-  }
-}
+using testing::expect_io_error;
 
 TEST(PlyMesh, RoundTripsWithAllAttributes) {
   TriMesh m = make_fixture();

@@ -207,15 +207,7 @@ std::string strands_header(const std::string& format, std::size_t nv, std::size_
          std::to_string(ns) + "\nproperty ushort nsegs\nend_header\n";
 }
 
-template <typename F>
-void expect_io_error(F&& f, const std::string& part) {
-  try {
-    f();
-    ADD_FAILURE() << "no error, expected: " << part;
-  } catch (const IoError& e) {
-    EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
-  }
-}
+using testing::expect_io_error;
 
 TEST(PlyStrands, InconsistentNsegsAreRejected) {
   std::string text = strands_header("ascii", 3, 2) + "0 0 0\n1 0 0\n2 0 0\n1\n2\n";

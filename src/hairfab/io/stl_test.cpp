@@ -13,15 +13,7 @@ namespace {
 
 std::span<const char> as_bytes(const std::string& s) { return testing::as_span(s); }
 
-template <typename F>
-void expect_io_error(F&& f, const std::string& part) {
-  try {
-    f();
-    ADD_FAILURE() << "no error, expected: " << part;
-  } catch (const IoError& e) {
-    EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
-  }
-}
+using testing::expect_io_error;
 
 // Same triangles, corner by corner, bit for bit (vertex numbering may differ).
 void expect_same_triangles(const TriMesh& a, const TriMesh& b) {

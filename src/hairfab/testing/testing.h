@@ -166,6 +166,17 @@ inline IoError expect_binary_io_error(const std::function<void(std::span<const c
   return IoError(source, "none");
 }
 
+// Runs f, which must throw an IoError whose message contains `part`.
+template <typename F>
+void expect_io_error(F&& f, const std::string& part) {
+  try {
+    f();
+    ADD_FAILURE() << "no error, expected: " << part;
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
+  }
+}
+
 // Point-for-point comparison of strand geometry within tol (absolute).
 inline ::testing::AssertionResult strands_match(const Strands& a, const Strands& b, float tol) {
   if (a.num_strands() != b.num_strands())
