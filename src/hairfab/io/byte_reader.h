@@ -106,8 +106,10 @@ class ByteReader {
            " bytes but only " + std::to_string(remaining()) + " remain");
   }
 
-  [[noreturn]] void fail(const std::string& reason) const {
-    throw IoError(source_, reason, {.byte_offset = offset_, .line = std::nullopt});
+  [[noreturn]] void fail(const std::string& reason) const { fail_at(offset_, reason); }
+  // Fails naming an earlier offset, e.g. where a bad count was read.
+  [[noreturn]] void fail_at(std::size_t offset, const std::string& reason) const {
+    throw IoError(source_, reason, {.byte_offset = offset, .line = std::nullopt});
   }
 
  private:

@@ -13,18 +13,15 @@ namespace {
 constexpr std::size_t kPointFloats = 7;
 constexpr std::size_t kPointBytes = kPointFloats * sizeof(float);
 
-[[noreturn]] void fail_at(const ByteReader& r, std::size_t offset, const std::string& reason) {
-  throw IoError(r.source(), reason, {.byte_offset = offset, .line = std::nullopt});
-}
 
 }  // namespace
 
 Strands parse_ct2hair(std::span<const char> bytes, const std::string& source,
                       Ct2HairExtras* extras) {
   ByteReader r(bytes, source);
-  if (bytes.empty()) fail_at(r, 0, "empty file (expected an int32 strand count)");
+  if (bytes.empty()) r.fail_at(0, "empty file (expected an int32 strand count)");
   const auto num_strands = r.read<std::int32_t>("strand count");
-  if (num_strands < 0) fail_at(r, 0, "negative strand count " + std::to_string(num_strands));
+  if (num_strands < 0) r.fail_at(0, "negative strand count " + std::to_string(num_strands));
   r.require_elements(static_cast<std::size_t>(num_strands), sizeof(std::int32_t), "strands");
 
   Strands strands;
@@ -42,19 +39,19 @@ Strands parse_ct2hair(std::span<const char> bytes, const std::string& source,
     const std::size_t n_at = r.offset();
     const auto n = r.read<std::int32_t>("point count of a strand");
     if (n < 0)
-      fail_at(r, n_at,
+      r.fail_at(n_at,
               "strand " + std::to_string(s) + ": negative point count " + std::to_string(n));
     r.require_elements(static_cast<std::size_t>(n), kPointBytes,
                        "points of strand " + std::to_string(s));
     if (strands.points.size() + static_cast<std::size_t>(n) >
         std::numeric_limits<std::uint32_t>::max())
-      fail_at(r, n_at, "more than 2^32-1 points in total");
+      r.fail_at(n_at, "more than 2^32-1 points in total");
     for (std::int32_t k = 0; k < n; ++k) {
       const std::size_t at = r.offset();
       float v[kPointFloats];
       std::memcpy(v, r.read_bytes(kPointBytes, "point").data(), kPointBytes);
       if (!std::isfinite(v[0]) || !std::isfinite(v[1]) || !std::isfinite(v[2]))
-        fail_at(r, at,
+        r.fail_at(at,
                 "strand " + std::to_string(s) + " point " + std::to_string(k) + " is not finite");
       strands.points.emplace_back(v[0], v[1], v[2]);
       for (int c = 3; c < 6; ++c) {
@@ -67,7 +64,7 @@ Strands parse_ct2hair(std::span<const char> bytes, const std::string& source,
     strands.offsets.push_back(static_cast<std::uint32_t>(strands.points.size()));
   }
   if (!r.at_end())
-    fail_at(r, r.offset(),
+    r.fail_at(r.offset(),
             std::to_string(r.remaining()) + " trailing bytes after the last of " +
                 std::to_string(num_strands) + " strands");
   if (!all_zero && all_unit_range) strands.colors = vectors;

@@ -23,9 +23,6 @@ constexpr float kLibThickness = 1.0f, kLibTransparency = 0.0f, kLibColor = 1.0f;
 constexpr std::size_t kHairCountAt = 4, kArraysAt = 12, kSegmentsAt = 16, kThicknessAt = 20,
                       kTransparencyAt = 24, kColorAt = 28;
 
-[[noreturn]] void fail_at(const ByteReader& r, std::size_t offset, const std::string& reason) {
-  throw IoError(r.source(), reason, {.byte_offset = offset, .line = std::nullopt});
-}
 
 bool finite3(const float* v) {
   return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]);
@@ -42,9 +39,9 @@ std::string point_name(const Strands& s, std::size_t p) {
 
 Strands parse_cyhair(std::span<const char> bytes, const std::string& source) {
   ByteReader r(bytes, source);
-  if (bytes.empty()) fail_at(r, 0, "empty file (expected a 128-byte cyHair header)");
+  if (bytes.empty()) r.fail_at(0, "empty file (expected a 128-byte cyHair header)");
   if (bytes.size() >= 4 && std::memcmp(bytes.data(), "HAIR", 4) != 0)
-    fail_at(r, 0, "not a cyHair file: expected the signature \"HAIR\"");
+    r.fail_at(0, "not a cyHair file: expected the signature \"HAIR\"");
   r.require(kHeaderBytes, "cyHair header");
   r.skip(4, "signature");
   const auto num_hairs = r.read<std::uint32_t>("hair count");
@@ -58,15 +55,15 @@ Strands parse_cyhair(std::span<const char> bytes, const std::string& source) {
   r.skip(kInfoBytes, "info");
 
   if (arrays & ~kKnownBits)
-    fail_at(
-        r, kArraysAt, "unknown bits in the array flags 0x" + [&] {
+    r.fail_at(
+        kArraysAt, "unknown bits in the array flags 0x" + [&] {
           char buf[16];
           std::snprintf(buf, sizeof buf, "%x", arrays);
           return std::string(buf);
         }() + " (known: segments 1, points 2, thickness 4, transparency 8, colors 16)");
   if (!(arrays & kPointsBit) && num_points > 0)
-    fail_at(
-        r, kArraysAt,
+    r.fail_at(
+        kArraysAt,
         "no point array (bit 1 of the array flags) for " + std::to_string(num_points) + " points");
 
   // The whole payload is known from the header: check it against the file
@@ -79,13 +76,13 @@ Strands parse_cyhair(std::span<const char> bytes, const std::string& source) {
   if (arrays & kTransparencyBit) need += 4 * P;
   if (arrays & kColorsBit) need += 12 * P;
   if (need > r.remaining())
-    fail_at(r, kHairCountAt,
+    r.fail_at(kHairCountAt,
             "truncated: the header promises " + std::to_string(S) + " hairs and " +
                 std::to_string(P) + " points (" + std::to_string(need) +
                 " bytes of arrays) but only " + std::to_string(r.remaining()) +
                 " bytes follow the header");
   if (need < r.remaining())
-    fail_at(r, kHeaderBytes + need,
+    r.fail_at(kHeaderBytes + need,
             std::to_string(r.remaining() - need) +
                 " trailing bytes after the arrays the header declares");
 
@@ -98,19 +95,19 @@ Strands parse_cyhair(std::span<const char> bytes, const std::string& source) {
       total += std::uint64_t(r.read<std::uint16_t>("segment count")) + 1;
       // total <= 65537 * 2^32 fits; offsets are 32-bit, so stop early.
       if (total > P)
-        fail_at(r, at,
+        r.fail_at(at,
                 "the segment counts add up to more than the " + std::to_string(P) +
                     " points of the header (exceeded at hair " + std::to_string(s) + ")");
       strands.offsets.push_back(static_cast<std::uint32_t>(total));
     }
     if (total != P)
-      fail_at(r, at,
+      r.fail_at(at,
               "the segment counts add up to " + std::to_string(total) +
                   " points but the header says " + std::to_string(P));
   } else {
     const std::uint64_t per_hair = std::uint64_t(d_segments) + 1;
     if (per_hair * S != P)  // <= 2^64 - 2^32: no overflow
-      fail_at(r, kSegmentsAt,
+      r.fail_at(kSegmentsAt,
               "no segments array and " + std::to_string(S) + " hairs of " +
                   std::to_string(d_segments) + " default segments do not make " +
                   std::to_string(P) + " points");
@@ -124,7 +121,7 @@ Strands parse_cyhair(std::span<const char> bytes, const std::string& source) {
       const std::size_t at = r.offset();
       float xyz[3];
       std::memcpy(xyz, r.read_bytes(sizeof xyz, "point").data(), sizeof xyz);
-      if (!finite3(xyz)) fail_at(r, at, point_name(strands, p) + " is not finite");
+      if (!finite3(xyz)) r.fail_at(at, point_name(strands, p) + " is not finite");
       strands.points.emplace_back(xyz[0], xyz[1], xyz[2]);
     }
   }
@@ -134,15 +131,15 @@ Strands parse_cyhair(std::span<const char> bytes, const std::string& source) {
     r.read_array(out, P, what);
     for (std::size_t p = 0; p < out.size(); ++p)
       if (!std::isfinite(out[p]) || (non_negative && out[p] < 0))
-        fail_at(
-            r, at + 4 * p,
+        r.fail_at(
+            at + 4 * p,
             std::string(what) + " of " + point_name(strands, p) + " is " + std::to_string(out[p]));
   };
   if (arrays & kThicknessBit) {
     read_scalars(strands.thickness, "thickness", true);
   } else if (d_thickness != kLibThickness) {
     if (!std::isfinite(d_thickness) || d_thickness < 0)
-      fail_at(r, kThicknessAt,
+      r.fail_at(kThicknessAt,
               "default thickness " + std::to_string(d_thickness) + " is negative or not finite");
     strands.thickness.assign(P, d_thickness);
   }
@@ -150,7 +147,7 @@ Strands parse_cyhair(std::span<const char> bytes, const std::string& source) {
     read_scalars(strands.transparency, "transparency", false);
   } else if (d_transparency != kLibTransparency) {
     if (!std::isfinite(d_transparency))
-      fail_at(r, kTransparencyAt, "default transparency is not finite");
+      r.fail_at(kTransparencyAt, "default transparency is not finite");
     strands.transparency.assign(P, d_transparency);
   }
   if (arrays & kColorsBit) {
@@ -159,11 +156,11 @@ Strands parse_cyhair(std::span<const char> bytes, const std::string& source) {
       const std::size_t at = r.offset();
       float rgb[3];
       std::memcpy(rgb, r.read_bytes(sizeof rgb, "color").data(), sizeof rgb);
-      if (!finite3(rgb)) fail_at(r, at, "color of " + point_name(strands, p) + " is not finite");
+      if (!finite3(rgb)) r.fail_at(at, "color of " + point_name(strands, p) + " is not finite");
       strands.colors.emplace_back(rgb[0], rgb[1], rgb[2]);
     }
   } else if (d_color[0] != kLibColor || d_color[1] != kLibColor || d_color[2] != kLibColor) {
-    if (!finite3(d_color)) fail_at(r, kColorAt, "default color is not finite");
+    if (!finite3(d_color)) r.fail_at(kColorAt, "default color is not finite");
     strands.colors.assign(P, Vec3f(d_color[0], d_color[1], d_color[2]));
   }
   HAIRFAB_DCHECK(r.at_end());

@@ -18,9 +18,6 @@ constexpr std::string_view kMagic = "\x93NUMPY";
 constexpr std::size_t kAlign = 64;             // numpy's ARRAY_ALIGN
 constexpr std::size_t kGrowthAxisDigits = 21;  // numpy's GROWTH_AXIS_MAX_DIGITS
 
-[[noreturn]] void fail_at(const ByteReader& r, std::size_t offset, const std::string& reason) {
-  throw IoError(r.source(), reason, {.byte_offset = offset, .line = std::nullopt});
-}
 
 struct NpyHeader {
   std::string descr;
@@ -83,7 +80,7 @@ class HeaderParser {
 
  private:
   [[noreturn]] void fail(std::size_t pos, const std::string& reason) const {
-    fail_at(r_, base_ + pos, "npy header: " + reason);
+    r_.fail_at(base_ + pos, "npy header: " + reason);
   }
   char peek() const { return pos_ < text_.size() ? text_[pos_] : '\0'; }
   void skip_ws() {
@@ -152,15 +149,15 @@ std::string shape_string(const std::vector<std::uint64_t>& shape) {
 
 Strands parse_npy_strands(std::span<const char> bytes, const std::string& source) {
   ByteReader r(bytes, source);
-  if (bytes.empty()) fail_at(r, 0, "empty file (expected the .npy magic \\x93NUMPY)");
+  if (bytes.empty()) r.fail_at(0, "empty file (expected the .npy magic \\x93NUMPY)");
   const auto magic = r.read_bytes(std::min(kMagic.size(), bytes.size()), "magic");
   if (std::string_view(magic.data(), magic.size()) != kMagic)
-    fail_at(r, 0, "not a .npy file: expected the magic \\x93NUMPY");
+    r.fail_at(0, "not a .npy file: expected the magic \\x93NUMPY");
   const std::size_t version_at = r.offset();
   const auto major = r.read<std::uint8_t>("format major version");
   const auto minor = r.read<std::uint8_t>("format minor version");
   if (major < 1 || major > 3 || minor != 0)
-    fail_at(r, version_at,
+    r.fail_at(version_at,
             "unsupported .npy format version " + std::to_string(major) + "." +
                 std::to_string(minor) + " (expected 1.0, 2.0 or 3.0)");
   const std::uint64_t header_len =
@@ -177,24 +174,24 @@ Strands parse_npy_strands(std::span<const char> bytes, const std::string& source
   else if (h.descr == "<f8")
     elem = 8;
   else
-    fail_at(r, header_at, "unsupported dtype '" + h.descr + "' (expected '<f4' or '<f8')");
+    r.fail_at(header_at, "unsupported dtype '" + h.descr + "' (expected '<f4' or '<f8')");
   if (h.fortran_order)
-    fail_at(r, header_at, "fortran_order True is not supported (expected a C-order array)");
+    r.fail_at(header_at, "fortran_order True is not supported (expected a C-order array)");
   if (h.shape.size() != 3 || h.shape[2] != 3)
-    fail_at(r, header_at, "shape " + shape_string(h.shape) + " is not (#strands, #points, 3)");
+    r.fail_at(header_at, "shape " + shape_string(h.shape) + " is not (#strands, #points, 3)");
   const std::uint64_t S = h.shape[0], P = h.shape[1];
   if (S > 0 && P == 0)
-    fail_at(r, header_at, "shape " + shape_string(h.shape) + " has strands without points");
+    r.fail_at(header_at, "shape " + shape_string(h.shape) + " has strands without points");
 
   std::uint64_t num_points = 0, count = 0;
   if (__builtin_mul_overflow(S, P, &num_points) || __builtin_mul_overflow(num_points, 3, &count))
-    fail_at(r, header_at, "shape " + shape_string(h.shape) + " overflows");
+    r.fail_at(header_at, "shape " + shape_string(h.shape) + " overflows");
   const std::size_t data_at = r.offset();
   r.require_elements(count, elem, "array data of shape " + shape_string(h.shape));
   if (num_points > std::numeric_limits<std::uint32_t>::max())
-    fail_at(r, header_at, "more than 2^32-1 points in total");
+    r.fail_at(header_at, "more than 2^32-1 points in total");
   if (r.remaining() != count * elem)
-    fail_at(r, data_at + count * elem,
+    r.fail_at(data_at + count * elem,
             std::to_string(r.remaining() - count * elem) + " trailing bytes after the array");
 
   Strands strands;
@@ -212,7 +209,7 @@ Strands parse_npy_strands(std::span<const char> bytes, const std::string& source
         for (int c = 0; c < 3; ++c) xyz[c] = static_cast<float>(d[c]);
       }
       if (!std::isfinite(xyz[0]) || !std::isfinite(xyz[1]) || !std::isfinite(xyz[2]))
-        fail_at(r, data_at + i * elem,
+        r.fail_at(data_at + i * elem,
                 "strand " + std::to_string(s) + " point " + std::to_string(k) +
                     (elem == 8 ? " is not finite as float32" : " is not finite"));
       strands.points.emplace_back(xyz[0], xyz[1], xyz[2]);

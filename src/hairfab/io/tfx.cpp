@@ -15,9 +15,6 @@ constexpr std::size_t kV4HeaderBytes = 160;
 constexpr std::size_t kV3HeaderBytes = 296;
 constexpr int kMaxImmovable = 64;  // TressFX's largest strand (thread group size)
 
-[[noreturn]] void fail_at(const ByteReader& r, std::size_t offset, const std::string& reason) {
-  throw IoError(r.source(), reason, {.byte_offset = offset, .line = std::nullopt});
-}
 
 // One array of the file: where its offset field sits in the header, where it
 // starts, how many elements of what size.
@@ -44,18 +41,18 @@ void check_arrays(const ByteReader& r, std::size_t header_bytes,
   for (const ArraySpec& a : arrays) {
     if (!a.present()) continue;
     if (a.offset < header_bytes)
-      fail_at(r, a.field_at,
+      r.fail_at(a.field_at,
               std::string(a.name) + " offset " + std::to_string(a.offset) + " lies inside the " +
                   std::to_string(header_bytes) + "-byte header");
     if (a.offset > r.size() || a.count > (r.size() - a.offset) / a.elem_bytes)
-      fail_at(r, a.field_at,
+      r.fail_at(a.field_at,
               "truncated: " + std::string(a.name) + " at offset " + std::to_string(a.offset) +
                   " needs " + std::to_string(a.count) + " x " + std::to_string(a.elem_bytes) +
                   " bytes but the file has " + std::to_string(r.size()) + " bytes");
     end = std::max<std::uint64_t>(end, a.offset + a.count * a.elem_bytes);
   }
   if (end != r.size())
-    fail_at(r, end, std::to_string(r.size() - end) + " trailing bytes after the last array");
+    r.fail_at(end, std::to_string(r.size() - end) + " trailing bytes after the last array");
 }
 
 std::string strand_point(std::uint64_t s, std::uint64_t k) {
@@ -72,11 +69,11 @@ void TfxWriteOptions::validate() const {
 
 Strands parse_tfx(std::span<const char> bytes, const std::string& source, TfxFileInfo* info) {
   ByteReader r(bytes, source);
-  if (bytes.empty()) fail_at(r, 0, "empty file (expected a TressFX header)");
+  if (bytes.empty()) r.fail_at(0, "empty file (expected a TressFX header)");
   const float version = r.read<float>("TressFX version");
   const int layout = std::floor(version) == 4.0f ? 4 : std::floor(version) == 3.0f ? 3 : 0;
   if (layout == 0)
-    fail_at(r, 0,
+    r.fail_at(0,
             "unsupported TressFX version " + std::to_string(version) +
                 " (expected 3.x, TressFXFileObject, or 4.x, TressFXTFXFileHeader)");
   const std::size_t header_bytes = layout == 4 ? kV4HeaderBytes : kV3HeaderBytes;
@@ -107,14 +104,14 @@ Strands parse_tfx(std::span<const char> bytes, const std::string& source, TfxFil
       if (std::strcmp(a.name, name) == 0) return a;
     throw InternalError("tfx: no array " + std::string(name));
   };
-  if (S > 0 && V == 0) fail_at(r, 8, std::to_string(S) + " strands with 0 vertices per strand");
+  if (S > 0 && V == 0) r.fail_at(8, std::to_string(S) + " strands with 0 vertices per strand");
   if (SV > std::numeric_limits<std::uint32_t>::max())
-    fail_at(
-        r, 4,
+    r.fail_at(
+        4,
         std::to_string(S) + " strands x " + std::to_string(V) + " vertices exceed 2^32-1 points");
   const ArraySpec& positions = find("vertex positions");
   if (!positions.present() && SV > 0)
-    fail_at(r, positions.field_at, "no vertex positions (offset 0)");
+    r.fail_at(positions.field_at, "no vertex positions (offset 0)");
   check_arrays(r, header_bytes, arrays);
 
   Strands strands;
@@ -130,7 +127,7 @@ Strands parse_tfx(std::span<const char> bytes, const std::string& source, TfxFil
         float v[4] = {0, 0, 0, 1};
         std::memcpy(v, r.read_bytes(positions.elem_bytes, "vertex").data(), positions.elem_bytes);
         if (!std::isfinite(v[0]) || !std::isfinite(v[1]) || !std::isfinite(v[2]))
-          fail_at(r, at, strand_point(s, k) + " is not finite");
+          r.fail_at(at, strand_point(s, k) + " is not finite");
         strands.points.emplace_back(v[0], v[1], v[2]);
         if (v[3] == 0.0f) {
           if (pinned == static_cast<int>(k))
@@ -154,7 +151,7 @@ Strands parse_tfx(std::span<const char> bytes, const std::string& source, TfxFil
       const std::size_t at = r.offset();
       const float u = r.read<float>("strand UV"), v = r.read<float>("strand UV");
       if (!std::isfinite(u) || !std::isfinite(v))
-        fail_at(r, at, "UV of strand " + std::to_string(s) + " is not finite");
+        r.fail_at(at, "UV of strand " + std::to_string(s) + " is not finite");
       strands.root_uv.emplace_back(u, v);
     }
   }
@@ -165,7 +162,7 @@ Strands parse_tfx(std::span<const char> bytes, const std::string& source, TfxFil
       const std::size_t at = r.offset();
       const float t = r.read<float>("strand thickness");
       if (!std::isfinite(t) || t < 0)
-        fail_at(r, at, "thickness of strand " + std::to_string(s) + " is " + std::to_string(t));
+        r.fail_at(at, "thickness of strand " + std::to_string(s) + " is " + std::to_string(t));
       strands.thickness.insert(strands.thickness.end(), V, t);
     }
   }
@@ -178,7 +175,7 @@ Strands parse_tfx(std::span<const char> bytes, const std::string& source, TfxFil
         float c[4];
         std::memcpy(c, r.read_bytes(sizeof c, "vertex color").data(), sizeof c);
         if (!std::isfinite(c[0]) || !std::isfinite(c[1]) || !std::isfinite(c[2]))
-          fail_at(r, at, "color of " + strand_point(s, k) + " is not finite");
+          r.fail_at(at, "color of " + strand_point(s, k) + " is not finite");
         strands.colors.emplace_back(c[0], c[1], c[2]);
       }
   }

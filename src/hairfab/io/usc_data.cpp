@@ -12,19 +12,16 @@ namespace {
 
 constexpr std::size_t kPointBytes = 3 * sizeof(float);
 
-[[noreturn]] void fail_at(const ByteReader& r, std::size_t offset, const std::string& reason) {
-  throw IoError(r.source(), reason, {.byte_offset = offset, .line = std::nullopt});
-}
 
 }  // namespace
 
 Strands parse_usc_data(std::span<const char> bytes, const std::string& source) {
   ByteReader r(bytes, source);
-  if (bytes.empty()) fail_at(r, 0, "empty file (expected an int32 strand count)");
+  if (bytes.empty()) r.fail_at(0, "empty file (expected an int32 strand count)");
 
   const std::size_t count_at = r.offset();
   const auto num_strands = r.read<std::int32_t>("strand count");
-  if (num_strands < 0) fail_at(r, count_at, "negative strand count " + std::to_string(num_strands));
+  if (num_strands < 0) r.fail_at(count_at, "negative strand count " + std::to_string(num_strands));
   // Every strand needs at least its int32 point count.
   r.require_elements(static_cast<std::size_t>(num_strands), sizeof(std::int32_t), "strands");
 
@@ -38,26 +35,26 @@ Strands parse_usc_data(std::span<const char> bytes, const std::string& source) {
     const std::size_t n_at = r.offset();
     const auto n = r.read<std::int32_t>("point count of a strand");
     if (n < 0)
-      fail_at(r, n_at,
+      r.fail_at(n_at,
               "strand " + std::to_string(s) + ": negative point count " + std::to_string(n));
     r.require_elements(static_cast<std::size_t>(n), kPointBytes,
                        "points of strand " + std::to_string(s));
     if (strands.points.size() + static_cast<std::size_t>(n) >
         std::numeric_limits<std::uint32_t>::max())
-      fail_at(r, n_at, "more than 2^32-1 points in total");
+      r.fail_at(n_at, "more than 2^32-1 points in total");
     for (std::int32_t k = 0; k < n; ++k) {
       const std::size_t at = r.offset();
       float xyz[3];
       std::memcpy(xyz, r.read_bytes(kPointBytes, "point").data(), kPointBytes);
       if (!std::isfinite(xyz[0]) || !std::isfinite(xyz[1]) || !std::isfinite(xyz[2]))
-        fail_at(r, at,
+        r.fail_at(at,
                 "strand " + std::to_string(s) + " point " + std::to_string(k) + " is not finite");
       strands.points.emplace_back(xyz[0], xyz[1], xyz[2]);
     }
     strands.offsets.push_back(static_cast<std::uint32_t>(strands.points.size()));
   }
   if (!r.at_end())
-    fail_at(r, r.offset(),
+    r.fail_at(r.offset(),
             std::to_string(r.remaining()) + " trailing bytes after the last of " +
                 std::to_string(num_strands) + " strands");
   return strands;
