@@ -10,19 +10,8 @@
 namespace hairfab::io {
 namespace {
 
-// s in quotes, cut to 60 characters (built piecewise: GCC 12 warns
-// spuriously (-Wrestrict) about chains of string operator+).
-std::string show(std::string_view s) {
-  std::string out = "'";
-  out.append(s.substr(0, 60));
-  out += s.size() > 60 ? "...'" : "'";
-  return out;
-}
-
-void reverse_each(unsigned char* p, std::size_t count, std::size_t size) {
-  if (size == 1) return;
-  for (std::size_t i = 0; i < count; ++i) std::reverse(p + i * size, p + (i + 1) * size);
-}
+using ply_detail::reverse_each;
+using ply_detail::show;
 
 // Text after the keyword of a comment/obj_info line.
 std::string rest_of_line(std::string_view line, std::string_view keyword) {
@@ -573,5 +562,23 @@ std::string ply_unit_comment(LengthUnit unit) {
   if (unit == LengthUnit::kUnknown) return {};
   return "hairfab unit=" + std::string(unit_name(unit));
 }
+
+namespace ply_detail {
+
+// Built piecewise: GCC 12 warns spuriously (-Wrestrict) about chains of
+// string operator+.
+std::string show(std::string_view s) {
+  std::string out = "'";
+  out.append(s.substr(0, 60));
+  out += s.size() > 60 ? "...'" : "'";
+  return out;
+}
+
+void reverse_each(unsigned char* p, std::size_t count, std::size_t size) {
+  if (size == 1) return;
+  for (std::size_t i = 0; i < count; ++i) std::reverse(p + i * size, p + (i + 1) * size);
+}
+
+}  // namespace ply_detail
 
 }  // namespace hairfab::io

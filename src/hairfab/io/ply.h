@@ -292,4 +292,12 @@ LengthUnit ply_unit(const PlyFile& ply);
 // The comment text to add for `unit` (empty for kUnknown).
 std::string ply_unit_comment(LengthUnit unit);
 
+// Internals shared by the PLY reader (ply.cpp) and writer (ply_write.cpp).
+namespace ply_detail {
+// s in quotes, cut to 60 characters, for error messages.
+std::string show(std::string_view s);
+// Byte-swaps count values of `size` bytes in place (big-endian PLY).
+void reverse_each(unsigned char* p, std::size_t count, std::size_t size);
+}  // namespace ply_detail
+
 }  // namespace hairfab::io

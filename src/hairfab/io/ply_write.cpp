@@ -7,19 +7,8 @@
 namespace hairfab::io {
 namespace {
 
-// s in quotes, cut to 60 characters (built piecewise: GCC 12 warns
-// spuriously (-Wrestrict) about chains of string operator+).
-std::string show(std::string_view s) {
-  std::string out = "'";
-  out.append(s.substr(0, 60));
-  out += s.size() > 60 ? "...'" : "'";
-  return out;
-}
-
-void reverse_each(unsigned char* p, std::size_t count, std::size_t size) {
-  if (size == 1) return;
-  for (std::size_t i = 0; i < count; ++i) std::reverse(p + i * size, p + (i + 1) * size);
-}
+using ply_detail::reverse_each;
+using ply_detail::show;
 
 template <typename T>
 void append_number(std::string& out, T v) {
