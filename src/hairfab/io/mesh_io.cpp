@@ -68,7 +68,7 @@ TriMesh read_mesh(const std::filesystem::path& path, std::optional<MeshFormat> f
 void write_mesh(const TriMesh& mesh, const std::filesystem::path& path,
                 std::optional<MeshFormat> format, const MeshWriteOptions& options) {
   MeshFormat f = resolve_format(path, format);
-  mesh.validate();
+  // Each writer validates the mesh itself.
   switch (f) {
     case MeshFormat::kPly: return write_file_bytes(path, serialize_ply_mesh(mesh, options.ascii));
     case MeshFormat::kObj: return write_file_bytes(path, serialize_obj_mesh(mesh));

@@ -95,7 +95,7 @@ Strands read_strands(const std::filesystem::path& path, std::optional<StrandForm
 
 std::string serialize_strands(const Strands& strands, StrandFormat format,
                               const StrandWriteOptions& options) {
-  strands.validate({.allow_empty_strands = true, .allow_single_point = true});
+  // Each serializer validates the strands itself (with its format's rules).
   switch (format) {
     case StrandFormat::kUscData: return serialize_usc_data(strands);
     case StrandFormat::kCyHair: return serialize_cyhair(strands);
