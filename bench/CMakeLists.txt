@@ -2,7 +2,13 @@ file(GLOB bench_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*_bench.c
 foreach(src ${bench_sources})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE hairfab::io hairfab::strands benchmark::benchmark)
+  target_link_libraries(${name} PRIVATE hairfab::io hairfab::strands hairfab::printable benchmark::benchmark)
   target_compile_definitions(${name} PRIVATE HAIRFAB_SHARED_DATA="${HAIRFAB_SHARED_DATA}")
   hairfab_target_defaults(${name})
 endforeach()
+
+# The comparison table of docs/printable.md (not a Google Benchmark program).
+add_executable(printable_table printable_table.cpp)
+target_link_libraries(printable_table PRIVATE hairfab::io hairfab::printable nlohmann_json::nlohmann_json)
+target_compile_definitions(printable_table PRIVATE HAIRFAB_SHARED_DATA="${HAIRFAB_SHARED_DATA}")
+hairfab_target_defaults(printable_table)

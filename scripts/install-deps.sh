@@ -10,6 +10,11 @@ packages=(
   libopencv-dev
   lib3mf-dev libzip-dev zlib1g-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  # geometry and the printable pipeline (DESIGN.md dependencies)
+  libcgal-dev libgmp-dev libmpfr-dev libembree-dev libnanoflann-dev
+  libopen3d-dev libfmt-dev libopenvdb-dev libboost-iostreams-dev
+  # real clients the tests check printable meshes with
+  admesh prusa-slicer
 )
 
 missing=()

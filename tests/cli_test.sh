@@ -74,6 +74,25 @@ check check_head 0 'printable' -- "$HF" check "$T/head.obj"
 check check_json 0 '"closed": true' -- "$HF" check --json "$T/head.3mf"
 # Overlapping tubes are the naive baseline's failure (Chen Fig. 2b): not printable.
 check check_tubes 1 'self_intersecting_pairs +[1-9]' -- "$HF" check "$T/tubes.ply"
+# Wall thickness at print size: the head at 20 cm is solid; shrunk to half a
+# millimetre every wall is thinner than 0.8 mm.
+check check_height 0 'min_thickness_mm +[0-9]' -- "$HF" check "$T/head.obj" --height 200mm
+check check_height_json 0 '"print_height_mm": 200' -- "$HF" check --json "$T/head.obj" --height 20cm
+check check_height_bare 0 'thick_enough +true' -- "$HF" check "$T/head.obj" --height 200 --min-wall 1.2
+check check_thin 1 'thinner than 0.8 mm at 0.5 mm height' -- "$HF" check "$T/head.obj" --height 0.5mm
+check check_thin_json 1 '"thick_enough": false' -- "$HF" check --json "$T/head.obj" --height 0.5mm
+check check_thin_allowed 0 'printable' -- "$HF" check "$T/head.obj" --height 0.5mm --max-thin 1
+check check_height_negative 2 'height' -- "$HF" check "$T/head.obj" --height -5mm
+check check_height_zero 2 'height' -- "$HF" check "$T/head.obj" --height 0
+check check_height_nan 2 'height' -- "$HF" check "$T/head.obj" --height nan
+check check_height_unit 2 'unknown unit' -- "$HF" check "$T/head.obj" --height 20furlongs
+check check_height_garbage 2 'height' -- "$HF" check "$T/head.obj" --height tall
+check check_min_wall_zero 2 'min-wall' -- "$HF" check "$T/head.obj" --height 200mm --min-wall 0mm
+check check_min_wall_garbage 2 'min-wall' -- "$HF" check "$T/head.obj" --height 200mm --min-wall thin
+check check_max_thin_range 2 'max-thin' -- "$HF" check "$T/head.obj" --height 200mm --max-thin 1.5
+check check_max_thin_nan 2 'max-thin' -- "$HF" check "$T/head.obj" --height 200mm --max-thin nan
+check check_max_thin_garbage 2 'max-thin' -- "$HF" check "$T/head.obj" --height 200mm --max-thin some
+check check_min_wall_needs_height 2 'need --height' -- "$HF" check "$T/head.obj" --min-wall 1mm
 check penetration 0 'points inside +0' -- "$HF" penetration "$T/g.data" --head "$T/head.obj"
 check penetration_fix_needs_o 2 'needs -o' -- "$HF" penetration "$T/g.data" --head "$T/head.obj" --fix
 # Hair pushed into the head (scaled to 60%) is found and fixed.
@@ -83,9 +102,52 @@ check penetration_fixed 0 'points moved +[1-9]' -- "$HF" penetration "$T/in.data
 check penetration_after 0 'points inside +0' -- "$HF" penetration "$T/out.data" --head "$T/head.obj"
 
 check demo 0 'wrote' -- "$HF" demo -o "$T/demo" --count 500 --points 16
-for f in hair.data hair.hair hair.tfx hair.bin hair.ply hair.obj hair.npy head.obj head.ply tubes.stl stats.txt stats.json; do
+for f in hair.data hair.hair hair.tfx hair.bin hair.ply hair.obj hair.npy head.obj head.ply tubes.stl stats.txt stats.json \
+         hair_printable.stl hair_printable.ply hair_printable.dir hair_printable_report.json; do
   if [ -s "$T/demo/$f" ]; then pass=$((pass+1)); else echo "FAIL demo output $f missing"; fail=$((fail+1)); fi
 done
+
+# hairfab printable: every method gives a printable mesh that hairfab check,
+# PrusaSlicer and admesh accept; bad input and flags get clear errors.
+check pr_gen 0 'wrote' -- "$HF" generate --style wavy --count 600 --points 32 -o "$T/p.data" --head-out "$T/phead.obj"
+for m in chen wrap voxel sdf; do
+  check "printable_$m" 0 'printable' -- "$HF" printable "$T/p.data" --method $m --faces 20000 -o "$T/p_$m.stl" --report "$T/p_$m.json" --dir
+  check "printable_${m}_check" 0 'printable' -- "$HF" check "$T/p_$m.stl" --height 200mm
+  check "printable_${m}_report" 0 '"std_distance"' -- cat "$T/p_$m.json"
+  check "printable_${m}_dir" 0 '^0 [0-9]+' -- head -2 "$T/p_$m.dir"
+  if command -v prusa-slicer >/dev/null; then
+    check "printable_${m}_prusa" 0 'manifold = yes' -- env QT_QPA_PLATFORM=offscreen prusa-slicer --info "$T/p_$m.stl"
+  fi
+  if command -v admesh >/dev/null; then
+    check "printable_${m}_admesh" 0 'Degenerate facets +: +0' -- admesh "$T/p_$m.stl"
+  fi
+done
+check printable_ply_dir 0 'wrote' -- "$HF" printable "$T/p.data" --method wrap --faces 5000 -o "$T/p.ply"
+check printable_ply_has_dirs 0 'property float dx' -- head -c 2000 "$T/p.ply"
+check printable_merge 0 '1 shell' -- "$HF" printable "$T/p.data" --method chen --faces 20000 --head "$T/phead.obj" --merge-head -o "$T/merged.stl"
+check compare 0 'std_distance' -- "$HF" compare "$T/p_chen.stl" "$T/p.data"
+check compare_json 0 '"hausdorff"' -- "$HF" compare --json "$T/p_wrap.stl" "$T/p.data"
+check printable_no_input 2 'input file or --batch' -- "$HF" printable -o "$T/x.stl"
+check printable_bad_method 2 'unknown method' -- "$HF" printable "$T/p.data" --method poisson -o "$T/x.stl"
+check printable_bad_height 2 '--height' -- "$HF" printable "$T/p.data" --height -3mm -o "$T/x.stl"
+check printable_bad_unit 2 'unknown unit' -- "$HF" printable "$T/p.data" --height 20furlong -o "$T/x.stl"
+check printable_bad_faces 2 '--faces' -- "$HF" printable "$T/p.data" --faces 5 -o "$T/x.stl"
+check printable_faces_and_edge 2 'not both' -- "$HF" printable "$T/p.data" --faces 5000 --edge 1mm -o "$T/x.stl"
+check printable_merge_no_head 2 'needs --head' -- "$HF" printable "$T/p.data" --merge-head -o "$T/x.stl"
+check printable_bad_up 2 'up' -- "$HF" printable "$T/p.data" --up sideways -o "$T/x.stl"
+printf '' > "$T/empty.data"
+check printable_empty 1 'empty.data' -- "$HF" printable "$T/empty.data" -o "$T/x.stl"
+check one_strand 0 'wrote' -- "$HF" subsample "$T/p.data" --count 1 -o "$T/one.data"
+# One strand wrapped at 200 mm is a closed tube thinner than the wall: refused, nothing written.
+check printable_one_strand_thin 1 'thinner than 0.8 mm' -- "$HF" printable "$T/one.data" --method wrap --faces 2000 -o "$T/one.stl"
+check printable_one_strand_not_written 1 '' -- test -e "$T/one.stl"
+check printable_one_strand_no_thickness 0 'printable' -- "$HF" printable "$T/one.data" --method wrap --faces 2000 --no-thickness -o "$T/one.stl"
+# Batch: continues past a failing file and records why.
+mkdir -p "$T/db"
+cp "$T/p.data" "$T/db/a.data"; cp "$T/one.data" "$T/db/b.data"; printf 'garbage' > "$T/db/c.data"; cp "$T/phead.obj" "$T/db/head.obj"
+check batch 1 '1 converted, 2 failed, 1 skipped' -- "$HF" printable --batch "$T/db" --method wrap --faces 5000 -o "$T/dbout"
+check batch_report 0 '"status": "failed"' -- cat "$T/dbout/batch_report.json"
+check batch_outputs 0 '' -- test -s "$T/dbout/a.stl" -a ! -e "$T/dbout/b.stl" -a ! -e "$T/dbout/c.stl"
 
 if [ -n "$DATA" ] && [ -d "$DATA" ]; then
   for f in harolongo.data sintel.tfx ratboy_mohawk.tfx testhair1.tfx Bangs_100.data Bangs_100.hair \

@@ -48,6 +48,8 @@ Command make_autofix_command();
 Command make_penetration_command();
 Command make_tubify_command();
 Command make_check_command();
+Command make_printable_command();
+Command make_compare_command();
 Command make_generate_command();
 Command make_demo_command();
 
@@ -75,6 +77,11 @@ std::optional<io::MeshFormat> mesh_format_flag(const std::string& value, const s
 
 // Parses "x,y,z" (flag names the option in errors).
 Eigen::Vector3d parse_vec3(const std::string& text, const std::string& flag);
+
+// Parses a length at print size such as "200mm", "20cm", "0.8" (a bare
+// number is millimetres) into millimetres; must be finite and > 0.
+// Throws UsageError naming the flag.
+double parse_length_mm(const std::string& text, const std::string& flag);
 
 // Logs one line to stderr unless --quiet.
 void say(const std::string& message);

@@ -1,6 +1,8 @@
+#include <cmath>
 #include <sstream>
 
 #include "command.h"
+#include "hairfab/core/units.h"
 #include "hairfab/util/log.h"
 
 namespace hairfab::cli {
@@ -9,7 +11,7 @@ std::vector<Command> all_commands() {
   return {make_info_command(),      make_convert_command(),    make_resample_command(),
           make_smooth_command(),    make_subsample_command(),  make_filter_command(),
           make_transform_command(), make_autofix_command(),    make_penetration_command(),
-          make_tubify_command(),    make_check_command(),      make_generate_command(),   make_demo_command()};
+          make_tubify_command(),    make_check_command(),      make_printable_command(), make_compare_command(),      make_generate_command(),   make_demo_command()};
 }
 
 std::optional<io::StrandFormat> strand_format_flag(const std::string& value,
@@ -65,6 +67,27 @@ Eigen::Vector3d parse_vec3(const std::string& text, const std::string& flag) {
   if (v.size() == 1) return Eigen::Vector3d::Constant(v[0]);
   if (v.size() != 3) throw UsageError(flag + ": expected x,y,z, got '" + text + "'");
   return {v[0], v[1], v[2]};
+}
+
+double parse_length_mm(const std::string& text, const std::string& flag) {
+  std::size_t used = 0;
+  double value = 0;
+  try {
+    value = std::stod(text, &used);
+  } catch (const std::exception&) {
+    throw UsageError(flag + ": '" + text + "' is not a length (e.g. 200mm, 20cm, 0.8)");
+  }
+  const std::string suffix = text.substr(used);
+  double mm_per = 1.0;
+  if (!suffix.empty()) {
+    const std::optional<LengthUnit> unit = parse_unit(suffix);
+    if (!unit || *unit == LengthUnit::kUnknown)
+      throw UsageError(flag + ": unknown unit '" + suffix + "' in '" + text + "' (use mm, cm, m)");
+    mm_per = millimeters_per(*unit);
+  }
+  if (!std::isfinite(value) || !(value > 0))
+    throw UsageError(flag + ": must be a positive finite length, got '" + text + "'");
+  return value * mm_per;
 }
 
 void say(const std::string& message) { log_info(message); }

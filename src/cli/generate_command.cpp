@@ -6,6 +6,9 @@
 #include <nlohmann/json.hpp>
 
 #include "command.h"
+#include "hairfab/io/dir_field.h"
+#include "hairfab/printable/make_printable.h"
+#include "report_json.h"
 #include "hairfab/geometry/parametric_head.h"
 #include "hairfab/strands/hairstyle_generator.h"
 #include "hairfab/strands/strand_stats.h"
@@ -118,7 +121,7 @@ Command make_demo_command() {
     std::size_t tube_strands = 400;
   };
   auto o = std::make_shared<Opts>();
-  return {"demo", "Generate a hairstyle and write it in every format into demo_out/",
+  return {"demo", "Generate a hairstyle, write it in every format and as a printable mesh into demo_out/",
           [o](CLI::App& app) {
             app.add_option("-o,--output", o->out_dir, "Output folder")->capture_default_str();
             app.add_option("--tube-strands", o->tube_strands,
@@ -152,6 +155,18 @@ Command make_demo_command() {
               io::write_mesh(tubes, dir / "tubes.stl");
               std::printf("  %-22s %zu strands as tubes, %zu faces\n", "tubes.stl",
                           few.num_strands(), tubes.num_faces());
+              // The main job: the printable hair mesh (Chen et al.) with its
+              // direction field and report.
+              PrintableReport report;
+              const TriMesh printable = make_printable(s, &head, PrintableOptions{}, &report);
+              io::write_mesh(printable, dir / "hair_printable.stl");
+              io::write_mesh(printable, dir / "hair_printable.ply");  // with the direction field
+              io::write_direction_field(printable.directions, dir / "hair_printable.dir");
+              std::ofstream(dir / "hair_printable_report.json") << to_json(report).dump(2) << "\n";
+              std::printf("  %-22s %zu faces, printable (chen, %.1f s; strand-surface distance std %.3g %s)\n",
+                          "hair_printable.stl/ply", printable.num_faces(), report.total_seconds,
+                          report.fidelity ? report.fidelity->std_distance : 0.0,
+                          std::string(unit_name(s.unit)).c_str());
               StrandStats stats = compute_strand_stats(s);
               std::string table = format_strand_stats(stats, s.unit);
               std::ofstream(dir / "stats.txt") << table;

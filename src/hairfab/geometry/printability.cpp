@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <limits>
 #include <mutex>
 #include <numeric>
@@ -13,6 +14,7 @@
 #include <utility>
 
 #include "hairfab/core/mesh_topology.h"
+#include "hairfab/geometry/ray_caster.h"
 #include "hairfab/util/error.h"
 #include "hairfab/util/parallel.h"
 
@@ -248,17 +250,102 @@ void add_problems(std::vector<std::string>& problems, const std::string& what,
     problems.push_back(what + " " + std::to_string(items[i]));
 }
 
+template <typename... Args>
+std::string printf_string(const char* fmt, Args... args) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, fmt, args...);
+  return buf;
+}
+
+// Wall thickness at print size (see PrintabilityOptions::print_height_mm):
+// one inward ray per non-degenerate face, from its centroid, skipping the
+// face itself; the first hit is the opposite wall. Rays are cast in mesh
+// units (Embree is single precision) and scaled to millimetres.
+void check_thickness(const TriMesh& mesh, const std::vector<Tri>& tris,
+                     const std::vector<char>& degenerate, const PrintabilityOptions& options,
+                     PrintabilityReport& r) {
+  r.thickness_checked = true;
+  const auto [lo, hi] = mesh.bounds();
+  const double height = static_cast<double>(hi.y()) - static_cast<double>(lo.y());
+  if (mesh.faces.empty() || !(height > 0.0)) {
+    r.thick_enough = false;
+    r.thin_fraction = 1.0;
+    if (!mesh.faces.empty())
+      r.problems.push_back(printf_string(
+          "mesh has zero height (y extent): cannot scale it to %g mm", options.print_height_mm));
+    return;
+  }
+  const double scale = options.print_height_mm / height;
+  r.mm_per_unit = scale;
+
+  const std::size_t nf = mesh.faces.size();
+  // Thickness in mm per face; NaN: degenerate (not measured), +inf: no hit.
+  std::vector<double> thickness(nf, std::numeric_limits<double>::quiet_NaN());
+  std::vector<double> area(nf, 0.0);
+  const RayCaster caster(mesh);
+  const float t_min = static_cast<float>(1e-6 * (hi - lo).cast<double>().norm());
+  parallel_for(0, nf, [&](std::size_t f) {
+    if (degenerate[f]) return;
+    const Tri& t = tris[f];
+    area[f] = 0.5 * (t.p[1] - t.p[0]).cross(t.p[2] - t.p[0]).norm();
+    const Vec3d c = (t.p[0] + t.p[1] + t.p[2]) / 3.0;
+    const auto hit = caster.intersect(c.cast<float>(), (-t.n).cast<float>(), t_min,
+                                      std::numeric_limits<float>::infinity(),
+                                      static_cast<std::uint32_t>(f));
+    thickness[f] = hit ? static_cast<double>(hit->distance) * scale
+                       : std::numeric_limits<double>::infinity();
+  }, 256);
+
+  double total = 0.0, thin = 0.0, unmeasured = 0.0;
+  double thinnest = std::numeric_limits<double>::infinity();
+  for (std::size_t f = 0; f < nf; ++f) {
+    if (std::isnan(thickness[f])) continue;
+    total += area[f];
+    if (std::isinf(thickness[f])) {
+      unmeasured += area[f];
+      thin += area[f];
+      continue;
+    }
+    thinnest = std::min(thinnest, thickness[f]);
+    if (thickness[f] < options.min_wall_mm) thin += area[f];
+  }
+  r.thin_fraction = total > 0.0 ? thin / total : 1.0;
+  r.unmeasured_fraction = total > 0.0 ? unmeasured / total : 0.0;
+  r.min_thickness_mm = std::isfinite(thinnest) ? thinnest : 0.0;
+  r.thick_enough = total > 0.0 && r.thin_fraction <= options.max_thin_fraction;
+  if (!r.thick_enough)
+    r.problems.push_back(printf_string(
+        "%.1f%% of the surface is thinner than %g mm at %g mm height (thinnest %.3g mm)",
+        100.0 * r.thin_fraction, options.min_wall_mm, options.print_height_mm,
+        r.min_thickness_mm));
+  if (unmeasured > 0.0)
+    r.problems.push_back(printf_string(
+        "%.1f%% of the surface has no wall behind it (inward rays escape: open or inside-out "
+        "parts), counted as thin",
+        100.0 * r.unmeasured_fraction));
+}
+
 }  // namespace
 
 void PrintabilityOptions::validate() const {
   if (!(degenerate_area >= 0.0) || !std::isfinite(degenerate_area))
     throw InvalidArgument("degenerate_area", "must be finite and >= 0, got " +
                                                  std::to_string(degenerate_area));
+  if (!(print_height_mm >= 0.0) || !std::isfinite(print_height_mm))
+    throw InvalidArgument("print_height_mm", "must be finite and >= 0 (0 = no thickness "
+                                             "check), got " + std::to_string(print_height_mm));
+  if (!(min_wall_mm > 0.0) || !std::isfinite(min_wall_mm))
+    throw InvalidArgument("min_wall_mm",
+                          "must be finite and > 0, got " + std::to_string(min_wall_mm));
+  if (!(max_thin_fraction >= 0.0 && max_thin_fraction <= 1.0))
+    throw InvalidArgument("max_thin_fraction",
+                          "must be in [0, 1], got " + std::to_string(max_thin_fraction));
 }
 
 bool PrintabilityReport::printable() const {
   return closed && edge_manifold && vertex_manifold && oriented && positive_volume &&
-         no_self_intersections && no_degenerate_faces && shells > 0;
+         no_self_intersections && no_degenerate_faces && shells > 0 &&
+         (!thickness_checked || thick_enough);
 }
 
 PrintabilityReport check_printability(const TriMesh& mesh, const PrintabilityOptions& options) {
@@ -366,6 +453,9 @@ PrintabilityReport check_printability(const TriMesh& mesh, const PrintabilityOpt
       r.problems.push_back("faces " + std::to_string(found[k].first) + " and " +
                            std::to_string(found[k].second) + " intersect");
   }
+
+  r.thick_enough = true;  // unless checked
+  if (options.print_height_mm > 0.0) check_thickness(mesh, tris, degenerate, options, r);
   return r;
 }
 

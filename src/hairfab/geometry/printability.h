@@ -42,6 +42,23 @@ struct PrintabilityOptions {
   double degenerate_area = 1e-12;
   // Run the (most expensive) self-intersection test.
   bool check_self_intersections = true;
+  // Wall thickness at print size (skipped when print_height_mm is 0): the
+  // mesh is scaled so that its height (y extent, +y up) is print_height_mm;
+  // at every face centroid a ray is cast inward (against the face normal)
+  // and the distance to the first surface hit is the local wall thickness
+  // (ray-based thickness, as print services' "thin wall" analysis). Faces
+  // thinner than min_wall_mm count, by area, toward thin_fraction, and so do
+  // faces whose ray hits nothing (open or inside-out parts). A mesh of zero
+  // height cannot be scaled: it fails the check. Rays start 1e-6 x the
+  // bounding-box diagonal past the face (coincident walls are the
+  // self-intersection test's business).
+  double print_height_mm = 0.0;  // >= 0, 0 = no thickness check
+  // Minimum printable wall thickness; 0.8 mm is the common minimum of resin
+  // (SLA) and FDM print services for supported walls. > 0.
+  double min_wall_mm = 0.8;
+  // The mesh passes when at most this fraction of its area is thinner than
+  // min_wall_mm (strand tips taper: a small fraction is normal); [0, 1].
+  double max_thin_fraction = 0.05;
   // At most this many lines of each kind of problem in the report's
   // `problems` list (counts are always complete).
   std::size_t max_reported = 20;
@@ -67,10 +84,21 @@ struct PrintabilityReport {
   std::size_t shells = 0;  // edge-connected face components
   double volume = 0.0;     // signed, in mesh units^3
   double area = 0.0;
+  // Thickness at print size (when PrintabilityOptions::print_height_mm > 0).
+  bool thickness_checked = false;
+  bool thick_enough = true;        // thin_fraction <= max_thin_fraction (true when unchecked)
+  double thin_fraction = 0.0;      // area fraction thinner than min_wall_mm
+  double min_thickness_mm = 0.0;   // smallest ray thickness found, in mm
+  double mm_per_unit = 0.0;        // the scale used (mm per mesh unit)
+  // Area fraction whose inward ray hit nothing (open or inside-out parts);
+  // included in thin_fraction (a wall that cannot be measured is not
+  // accepted as thick).
+  double unmeasured_fraction = 0.0;
   // Human-readable, at most max_reported lines per kind of problem.
   std::vector<std::string> problems;
 
-  // All the checks passed (and the mesh has at least one face).
+  // All the checks passed (and the mesh has at least one face); thickness
+  // counts only when it was checked.
   bool printable() const;
 };
 

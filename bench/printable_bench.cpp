@@ -1,0 +1,72 @@
+// Timing of hairfab printable (make_printable) per method on a 10k-strand
+// hairstyle at ~100k faces (issue target: chen and wrap <= 10 s on the
+// 2-core development machine) and on sintel.tfx. Each benchmark is one
+// full pipeline run; run with --benchmark_repetitions=5 for medians. The
+// voxel baseline on the same input is the reference measured in the same
+// run. Per-stage seconds are reported as counters.
+#include <benchmark/benchmark.h>
+
+#include <filesystem>
+
+#include "hairfab/geometry/parametric_head.h"
+#include "hairfab/io/strand_io.h"
+#include "hairfab/printable/make_printable.h"
+#include "hairfab/strands/hairstyle_generator.h"
+#include "hairfab/util/log.h"
+
+namespace {
+
+using namespace hairfab;
+
+const Strands& generated_10k() {
+  static const Strands s = [] {
+    HairstyleOptions o;
+    o.style = HairStyle::kWavy;
+    o.count = 10'000;
+    return generate_hairstyle(o, ParametricHead{});
+  }();
+  return s;
+}
+
+const Strands* sintel() {
+  static const std::optional<Strands> s = []() -> std::optional<Strands> {
+    const std::filesystem::path p = std::filesystem::path(HAIRFAB_SHARED_DATA) / "hair/sintel.tfx";
+    if (!std::filesystem::exists(p)) return std::nullopt;
+    return io::read_strands(p);
+  }();
+  return s ? &*s : nullptr;
+}
+
+void run(benchmark::State& state, PrintableMethod method, const Strands* strands) {
+  set_log_level(LogLevel::kWarning);
+  if (!strands) {
+    state.SkipWithError("shared data not found");
+    return;
+  }
+  PrintableOptions options;
+  options.method = method;
+  PrintableReport report;
+  for (auto _ : state) {
+    TriMesh mesh = make_printable(*strands, nullptr, options, &report);
+    benchmark::DoNotOptimize(mesh.positions.data());
+  }
+  state.counters["faces"] = double(report.fidelity ? report.fidelity->faces : 0);
+  for (const auto& [stage, seconds] : report.stages) state.counters[stage + "_s"] = seconds;
+}
+
+void BM_Generated10k(benchmark::State& state, PrintableMethod method) {
+  run(state, method, &generated_10k());
+}
+void BM_Sintel(benchmark::State& state, PrintableMethod method) { run(state, method, sintel()); }
+
+BENCHMARK_CAPTURE(BM_Generated10k, voxel_baseline, PrintableMethod::kVoxel)
+    ->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK_CAPTURE(BM_Generated10k, chen, PrintableMethod::kChen)->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK_CAPTURE(BM_Generated10k, wrap, PrintableMethod::kWrap)->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK_CAPTURE(BM_Generated10k, sdf, PrintableMethod::kSdf)->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK_CAPTURE(BM_Sintel, chen, PrintableMethod::kChen)->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK_CAPTURE(BM_Sintel, wrap, PrintableMethod::kWrap)->Unit(benchmark::kSecond)->Iterations(1);
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,50 @@
+// Mesh repair for printing: turns the output of a reconstruction (Poisson,
+// iso-surfacing) into a mesh that passes check_printability, or reports
+// why it could not. Built on CGAL Polygon_mesh_processing: merge duplicate
+// vertices, remove degenerate faces and isolated vertices, split
+// non-manifold vertices, drop open or tiny shells, remove
+// self-intersections (CGAL's experimental local remeshing), orient every
+// shell outward.
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "hairfab/core/trimesh.h"
+
+namespace hairfab {
+
+struct MeshRepairOptions {
+  // Drop shells (connected components) whose area is below this fraction of
+  // the largest shell's area; [0, 1]. Reconstructions leave small bubbles.
+  double min_shell_area_fraction = 0.01;
+  // Keep only the largest shell (a single solid).
+  bool keep_largest_shell_only = false;
+  // Drop shells that are not closed (rather than fail).
+  bool drop_open_shells = true;
+  // Try to remove self-intersections.
+  bool remove_self_intersections = true;
+
+  void validate() const;
+};
+
+struct MeshRepairReport {
+  std::size_t merged_vertices = 0;
+  std::size_t removed_degenerate_faces = 0;
+  std::size_t removed_shells = 0;
+  std::size_t self_intersecting_pairs_before = 0;
+  std::size_t self_intersecting_pairs_after = 0;
+  bool reoriented = false;
+  // One line per action taken, for the pipeline's report.
+  std::vector<std::string> actions;
+};
+
+// Returns the repaired mesh (attributes dropped). Never throws on a bad
+// mesh (it does what it can; check the result with check_printability);
+// throws InvalidArgument for bad options and InvalidData for a mesh failing
+// TriMesh::validate().
+TriMesh repair_mesh(const TriMesh& mesh, const MeshRepairOptions& options = {},
+                    MeshRepairReport* report = nullptr);
+
+}  // namespace hairfab

@@ -1,0 +1,50 @@
+// Chen et al., "3D printed hair modeling from strand-level hairstyles"
+// (section 4): strand filtering (QuickBundles with cutoff C, eq. 1),
+// calibration, contour points (Algorithm 1), scalp-offset compensation
+// (eq. 2) and screened Poisson reconstruction. Remeshing, repair, the
+// direction field and the printability check are the shared tail of every
+// method (make_printable.h).
+#pragma once
+
+#include <cstddef>
+
+#include "hairfab/core/strands.h"
+#include "hairfab/core/trimesh.h"
+#include "hairfab/printable/calibration.h"
+#include "hairfab/printable/contour_points.h"
+#include "hairfab/printable/poisson.h"
+#include "hairfab/printable/scalp_offset.h"
+#include "hairfab/printable/stage_times.h"
+
+namespace hairfab {
+
+struct ChenOptions {
+  // Strand filtering (section 4.1): QuickBundles with K feature points and
+  // cutoff C clusters, then clusters with W_c <= sigma * N / C are dropped.
+  std::size_t filter_feature_points = 5;  // K = 5
+  std::size_t filter_clusters = 400;      // C = 400 (for ~10k strands); 0 = no filtering
+  double filter_sigma = 0.2;              // sigma = 0.2
+  CalibrationOptions calibration;
+  ContourOptions contour;
+  ScalpOffsetOptions scalp_offset;
+  PoissonOptions poisson;
+
+  void validate() const;
+};
+
+struct ChenStats {
+  std::size_t input_strands = 0;
+  std::size_t filtered_strands = 0;  // kept by eq. 1
+  std::size_t contour_points = 0;
+  Calibration calibration;
+};
+
+// Poisson surface of the hairstyle, in the input's frame and unit (the
+// calibration is undone), closed but not yet remeshed or repaired. head: the
+// head mesh in the strands' frame and unit, or null. Stage times are
+// appended to *times. Throws InvalidArgument for bad options and InvalidData
+// for unusable strands (empty, all degenerate, NaN).
+TriMesh reconstruct_chen(const Strands& strands, const TriMesh* head, const ChenOptions& options,
+                         ChenStats* stats = nullptr, StageTimes* times = nullptr);
+
+}  // namespace hairfab

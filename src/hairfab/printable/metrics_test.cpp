@@ -1,0 +1,114 @@
+#include "hairfab/printable/metrics.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "hairfab/geometry/parametric_head.h"
+#include "hairfab/printable/direction_field.h"
+#include "hairfab/testing/testing.h"
+
+namespace hairfab {
+namespace {
+
+// A closed unit-ish sphere from the parametric head's icosphere mesh is not
+// exact; a box is: distances to its faces are known in closed form.
+TriMesh unit_box() { return testing::make_box_mesh(Vec3f(-1, -1, -1), Vec3f(1, 1, 1)); }
+
+// Straight strands along +x at height y = 1 + d above the box's top face
+// (inside the face's x/z range), so every point is at distance d.
+Strands strands_above(float d, std::size_t n) {
+  Strands s;
+  for (std::size_t k = 0; k < n; ++k) {
+    std::vector<Vec3f> pts;
+    const float z = -0.8f + 1.6f * float(k) / float(std::max<std::size_t>(1, n - 1));
+    for (int i = 0; i < 9; ++i) pts.emplace_back(-0.8f + 0.2f * i, 1 + d, z);
+    s.add_strand(pts);
+  }
+  return s;
+}
+
+TEST(Fidelity, DistancesAreExactForPointsAboveAFace) {
+  const FidelityMetrics m = measure_fidelity(unit_box(), strands_above(0.25f, 5));
+  EXPECT_EQ(m.strand_points, 45u);
+  EXPECT_NEAR(m.mean_distance, 0.25, 1e-6);
+  EXPECT_NEAR(m.std_distance, 0.0, 1e-6);
+  EXPECT_NEAR(m.max_distance, 0.25, 1e-6);
+  // The box's bottom corners are far from every strand point.
+  EXPECT_GT(m.max_reverse, 2.0);
+  EXPECT_DOUBLE_EQ(m.hausdorff, std::max(m.max_distance, m.max_reverse));
+  EXPECT_LT(m.direction_agreement, 0);  // the box has no direction field
+}
+
+TEST(Fidelity, StdGrowsWithSpreadAndMaxPointsSubsamples) {
+  Strands s = strands_above(0.1f, 3);
+  const Strands far = strands_above(0.5f, 3);
+  for (std::size_t k = 0; k < far.num_strands(); ++k) s.add_strand(far.strand(k));
+  const FidelityMetrics m = measure_fidelity(unit_box(), s);
+  EXPECT_NEAR(m.mean_distance, 0.3, 1e-6);
+  EXPECT_NEAR(m.std_distance, 0.2, 1e-6);
+  const FidelityMetrics sub = measure_fidelity(unit_box(), s, {.max_strand_points = 10});
+  EXPECT_LE(sub.strand_points, 11u);
+  EXPECT_GE(sub.strand_points, 10u);
+}
+
+TEST(Fidelity, DirectionAgreementFollowsTheField) {
+  TriMesh box = unit_box();
+  const Strands s = strands_above(0.001f, 5);  // within the band of the top face
+  box.directions.assign(box.num_vertices(), Vec3f(1, 0, 0));
+  EXPECT_NEAR(measure_fidelity(box, s).direction_agreement, 1.0, 1e-5);
+  box.directions.assign(box.num_vertices(), Vec3f(0, 0, 1));
+  EXPECT_NEAR(measure_fidelity(box, s).direction_agreement, 0.0, 1e-5);
+  // The embedded field takes the strands' own tangents.
+  embed_direction_field(box, s);
+  EXPECT_GT(measure_fidelity(box, s).direction_agreement, 0.99);
+}
+
+TEST(Fidelity, BadInputIsRefused) {
+  EXPECT_THROW(measure_fidelity(TriMesh{}, strands_above(0.1f, 2)), InvalidData);
+  EXPECT_THROW(measure_fidelity(unit_box(), Strands{}), InvalidData);
+  Strands nan = strands_above(0.1f, 2);
+  nan.points[3].x() = std::nanf("");
+  EXPECT_THROW(measure_fidelity(unit_box(), nan), InvalidData);
+  EXPECT_THROW(measure_fidelity(unit_box(), strands_above(0.1f, 2), {.direction_band = 0}),
+               InvalidArgument);
+}
+
+TEST(DirectionField, TangentsFollowStrandOrder) {
+  const Strands s = testing::make_helix_strands(4, 20, 3);
+  const std::vector<Vec3f> t = strand_tangents(s);
+  ASSERT_EQ(t.size(), s.num_points());
+  for (std::size_t k = 0; k < s.num_strands(); ++k) {
+    const auto p = s.strand(k);
+    for (std::size_t i = 0; i + 1 < p.size(); ++i) {
+      const std::size_t at = s.offsets[k] + i;
+      EXPECT_NEAR(t[at].norm(), 1.f, 1e-5f);
+      EXPECT_GT(t[at].dot((p[i + 1] - p[i]).normalized()), 0.5f);  // root -> tip
+    }
+  }
+}
+
+TEST(DirectionField, EveryVertexGetsItsNearestStrandTangent) {
+  ParametricHead head;
+  TriMesh mesh = head.mesh(8);
+  const Strands s = testing::make_helix_strands(30, 16, 5);
+  embed_direction_field(mesh, s);
+  ASSERT_EQ(mesh.directions.size(), mesh.num_vertices());
+  const StrandPointIndex index(s);
+  const std::vector<Vec3f> t = strand_tangents(s);
+  for (std::size_t v = 0; v < mesh.num_vertices(); v += 7) {
+    // Brute force nearest point.
+    std::size_t best = 0;
+    for (std::size_t i = 1; i < s.num_points(); ++i)
+      if ((s.points[i] - mesh.positions[v]).squaredNorm() <
+          (s.points[best] - mesh.positions[v]).squaredNorm())
+        best = i;
+    EXPECT_NEAR((s.points[index.nearest(mesh.positions[v])] - mesh.positions[v]).norm(),
+                (s.points[best] - mesh.positions[v]).norm(), 1e-5f);
+    EXPECT_NEAR(std::abs(mesh.directions[v].dot(t[best])), 1.f, 1e-3f);
+  }
+  EXPECT_THROW(embed_direction_field(mesh, Strands{}), InvalidData);
+}
+
+}  // namespace
+}  // namespace hairfab

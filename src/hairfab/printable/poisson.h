@@ -1,0 +1,49 @@
+// Screened Poisson surface reconstruction (Kazhdan & Hoppe, ACM TOG 32(3),
+// 2013; Chen et al. section 4.2) of oriented points, through Open3D's
+// implementation (Kazhdan's PoissonRecon). The output is the closed
+// iso-surface; low-density parts (surface the solver invented far from any
+// sample) can be trimmed away by whole shells so that the result stays
+// closed.
+//
+// Known trap (DESIGN.md): Open3D's solver runs for minutes on perfectly
+// regular input (points on a grid, e.g. from a voxelised or procedural
+// source) that takes seconds with slight noise, so points are jittered by a
+// tiny deterministic amount first.
+#pragma once
+
+#include "hairfab/core/trimesh.h"
+#include "hairfab/printable/contour_points.h"
+
+namespace hairfab {
+
+struct PoissonOptions {
+  // Octree depth (resolution 2^depth over the bounding cube). PoissonRecon's
+  // default is 8, and it is ours: on a 10k-strand wavy hairstyle depth 9
+  // gave the same fidelity (std of strand-surface distance 0.788 vs 0.789
+  // cm after remeshing to 100k faces) in twice the time (4.1 vs 2.1 s).
+  // [5, 12].
+  int depth = 8;
+  // Bounding cube = scale x the points' bounding box (PoissonRecon: 1.1). > 1.
+  double scale = 1.1;
+  // Drop shells whose mean sample density (Open3D's per-vertex density) is
+  // below this quantile of all vertex densities; 0 = keep all. [0, 1).
+  double trim_density_quantile = 0.0;
+  // Deterministic jitter, as a fraction of the bounding-box diagonal, that
+  // breaks regular inputs (see above); >= 0.
+  double jitter = 1e-5;
+  // Solver threads (OpenMP); 0 = hardware concurrency. 1 by default: the
+  // output is then bit-identical from run to run, and libgomp's spinning
+  // workers lose badly to any other busy process (measured on 2 loaded
+  // cores: 3k points at depth 7 took 1.9 s on 1 thread, 17 s on 2). >= 0.
+  int threads = 1;
+
+  void validate() const;
+};
+
+// Closed triangle mesh in the points' frame; unit as given. Throws
+// InvalidArgument for bad options and InvalidData for fewer than 10 points,
+// non-finite points or normals, or when the solver returns nothing.
+TriMesh screened_poisson(const OrientedPoints& points, LengthUnit unit,
+                         const PoissonOptions& options = {});
+
+}  // namespace hairfab

@@ -1,0 +1,207 @@
+// Baseline `voxel` (Chen et al. Fig. 9b, after Zhang et al. 2017): strand
+// occupancy on a sparse grid, blurred with an almost-Gaussian filter, then
+// the iso-surface by OpenVDB's volume-to-mesh.
+//
+// The Gaussian is approximated by successive box (mean) filters: n passes of
+// a box of odd width m have variance n (m^2 - 1) / 12 (Wells, "Efficient
+// synthesis of Gaussian filters by cascaded uniform filters", IEEE PAMI
+// 8(2), 1986), and mixing two widths m and m + 2 matches a given sigma
+// closely (Kovesi, "Fast almost-Gaussian filtering", DICTA 2010). OpenVDB's
+// own Filter::gaussian is four passes of one width, which only reaches
+// sigmas sqrt(4 w (w + 1) / 3) = 1.63, 2.83, 4.0, ... voxels.
+#include "hairfab/printable/voxel_baseline.h"
+
+#include <openvdb/openvdb.h>
+#include <openvdb/tools/Filter.h>
+#include <openvdb/tools/Morphology.h>
+#include <openvdb/tools/VolumeToMesh.h>
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <mutex>
+#include <string>
+#include <utility>
+
+#include "hairfab/util/error.h"
+
+namespace hairfab {
+namespace {
+
+// openvdb::initialize() registers grid types (needed for I/O only, but
+// cheap); once per process.
+void init_openvdb() {
+  static std::once_flag once;
+  std::call_once(once, [] { openvdb::initialize(); });
+}
+
+// Half-widths w (box of 2 w + 1 voxels) of kPasses box filters whose
+// cascade has variance closest to sigma^2 (Kovesi 2010). Passes of width 0
+// are left out.
+constexpr int kPasses = 4;
+std::vector<int> box_half_widths(double sigma) {
+  const double var = sigma * sigma;
+  const double m_ideal = std::sqrt(12.0 * var / kPasses + 1.0);
+  int ml = int(std::floor(m_ideal));
+  if (ml % 2 == 0) --ml;
+  ml = std::max(ml, 1);
+  const int mu = ml + 2;
+  int best_k = 0;  // passes of width ml; kPasses - k of width mu
+  double best_err = HUGE_VAL;
+  for (int k = 0; k <= kPasses; ++k) {
+    const double v = (k * (ml * ml - 1.0) + (kPasses - k) * (mu * mu - 1.0)) / 12.0;
+    if (std::abs(v - var) < best_err) {
+      best_err = std::abs(v - var);
+      best_k = k;
+    }
+  }
+  std::vector<int> widths;
+  for (int i = 0; i < kPasses; ++i) {
+    const int m = i < best_k ? ml : mu;
+    if (m > 1) widths.push_back(m / 2);
+  }
+  return widths;
+}
+
+}  // namespace
+
+namespace detail {
+
+double checked_voxel_size(const Strands& strands, double voxel_size, double pad_voxels,
+                          const char* what) {
+  if (strands.empty()) throw InvalidData(std::string(what) + ": no strands");
+  strands.validate();  // NaN / Inf points, empty strands, broken offsets
+  if (strands.num_points() == 0) throw InvalidData(std::string(what) + ": strands have no points");
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(HUGE_VAL), hi = -lo;
+  for (const Vec3f& p : strands.points) {
+    lo = lo.cwiseMin(p.cast<double>());
+    hi = hi.cwiseMax(p.cast<double>());
+  }
+  const double diag = (hi - lo).norm();
+  double dx = voxel_size;
+  if (!(dx > 0.0)) {
+    if (!(diag > 0.0))
+      throw InvalidData(std::string(what) +
+                        ": the strands' bounding box is a point; give voxel_size explicitly");
+    dx = diag / 200.0;
+  }
+  double voxels = 1.0;
+  for (int a = 0; a < 3; ++a) voxels *= (hi[a] - lo[a]) / dx + 2.0 * pad_voxels + 1.0;
+  const double far = std::max(lo.cwiseAbs().maxCoeff(), hi.cwiseAbs().maxCoeff()) / dx + pad_voxels;
+  if (!(voxels <= kMaxGridVoxels) || !(far < 1e9))
+    throw InvalidData(std::string(what) + ": voxel size " + std::to_string(dx) +
+                      " gives a grid of " + std::to_string(voxels) + " voxels (at most 2^30); " +
+                      "raise voxel_size");
+  return dx;
+}
+
+TriMesh vdb_polygons_to_mesh(std::vector<Vec3f> points,
+                             const std::vector<std::array<std::uint32_t, 3>>& triangles,
+                             const std::vector<std::array<std::uint32_t, 4>>& quads,
+                             LengthUnit unit, const char* what) {
+  TriMesh mesh;
+  mesh.unit = unit;
+  mesh.positions = std::move(points);
+  mesh.faces.reserve(triangles.size() + 2 * quads.size());
+  for (const auto& t : triangles) mesh.faces.push_back({t[0], t[1], t[2]});
+  for (const auto& q : quads) {
+    // The shorter diagonal gives the better-shaped pair of triangles.
+    const auto& p = mesh.positions;
+    if ((p[q[0]] - p[q[2]]).squaredNorm() <= (p[q[1]] - p[q[3]]).squaredNorm()) {
+      mesh.faces.push_back({q[0], q[1], q[2]});
+      mesh.faces.push_back({q[0], q[2], q[3]});
+    } else {
+      mesh.faces.push_back({q[0], q[1], q[3]});
+      mesh.faces.push_back({q[1], q[2], q[3]});
+    }
+  }
+  if (mesh.faces.empty())
+    throw InvalidData(std::string(what) + ": the iso-surface is empty");
+  // OpenVDB winds faces for its level-set convention (negative inside);
+  // which way that lands relative to ours depends on the sign convention of
+  // the field, so the sign of the volume decides.
+  if (mesh.signed_volume() < 0.0)
+    for (Face& f : mesh.faces) std::swap(f[1], f[2]);
+  return mesh;
+}
+
+}  // namespace detail
+
+void VoxelOptions::validate() const {
+  if (!std::isfinite(voxel_size) || voxel_size < 0.0)
+    throw InvalidArgument("voxel_size", "must be finite and >= 0 (0 = auto)");
+  if (!std::isfinite(blur_sigma_voxels) || !(blur_sigma_voxels > 0.0))
+    throw InvalidArgument("blur_sigma_voxels", "must be finite and > 0");
+  if (blur_sigma_voxels > 100.0)
+    throw InvalidArgument("blur_sigma_voxels", "must be at most 100 voxels");
+  if (!(iso > 0.0 && iso < 1.0)) throw InvalidArgument("iso", "must be in (0, 1)");
+}
+
+TriMesh voxel_baseline(const Strands& strands, const VoxelOptions& options) {
+  options.validate();
+  const std::vector<int> widths = box_half_widths(options.blur_sigma_voxels);
+  int support = 0;  // voxels the blur reaches beyond the occupied ones
+  for (int w : widths) support += w;
+  const int pad = support + 2;
+  const double dx = detail::checked_voxel_size(strands, options.voxel_size, pad, "voxel baseline");
+  init_openvdb();
+
+  // 1. Occupancy: every voxel a strand passes through is 1. Segments are
+  // sampled at most half a voxel apart, so no voxel a segment crosses
+  // through its interior is missed (a corner grazed by less than that may
+  // be).
+  using openvdb::FloatGrid;
+  FloatGrid::Ptr grid = FloatGrid::create(0.f);
+  grid->setTransform(openvdb::math::Transform::createLinearTransform(dx));
+  grid->setGridClass(openvdb::GRID_FOG_VOLUME);
+  {
+    auto acc = grid->getAccessor();
+    const double inv = 1.0 / dx;
+    auto mark = [&](const Eigen::Vector3d& x) {
+      acc.setValueOn(openvdb::Coord(int(std::lround(x.x() * inv)), int(std::lround(x.y() * inv)),
+                                    int(std::lround(x.z() * inv))),
+                     1.f);
+    };
+    for (std::size_t s = 0; s < strands.num_strands(); ++s) {
+      const auto pts = strands.strand(s);
+      mark(pts[0].cast<double>());
+      for (std::size_t i = 1; i < pts.size(); ++i) {
+        const Eigen::Vector3d a = pts[i - 1].cast<double>(), b = pts[i].cast<double>();
+        const double n = std::ceil((b - a).norm() / (0.5 * dx));
+        for (double k = 1; k <= n; ++k) mark(a + (b - a) * (k / n));
+      }
+    }
+  }
+
+  // 2. Blur. The filter only updates active voxels, so the active region
+  // is first grown by the filter's reach (cubic neighbourhood, as the box
+  // filters), plus one voxel so that the iso-crossing lies inside it.
+  if (!widths.empty()) {
+    openvdb::tools::dilateActiveValues(grid->tree(), support + 1,
+                                       openvdb::tools::NN_FACE_EDGE_VERTEX,
+                                       openvdb::tools::IGNORE_TILES);
+    openvdb::tools::Filter<FloatGrid> filter(*grid);
+    for (int w : widths) filter.mean(w, 1);
+  }
+
+  // 3. Iso-surface (adaptivity 0: uniform, watertight).
+  std::vector<openvdb::Vec3s> vdb_points;
+  std::vector<openvdb::Vec3I> vdb_tris;
+  std::vector<openvdb::Vec4I> vdb_quads;
+  openvdb::tools::volumeToMesh(*grid, vdb_points, vdb_tris, vdb_quads, options.iso, 0.0);
+  grid.reset();
+
+  std::vector<Vec3f> points(vdb_points.size());
+  for (std::size_t i = 0; i < vdb_points.size(); ++i)
+    points[i] = Vec3f(vdb_points[i].x(), vdb_points[i].y(), vdb_points[i].z());
+  std::vector<std::array<std::uint32_t, 3>> tris(vdb_tris.size());
+  for (std::size_t i = 0; i < vdb_tris.size(); ++i)
+    tris[i] = {vdb_tris[i][0], vdb_tris[i][1], vdb_tris[i][2]};
+  std::vector<std::array<std::uint32_t, 4>> quads(vdb_quads.size());
+  for (std::size_t i = 0; i < vdb_quads.size(); ++i)
+    quads[i] = {vdb_quads[i][0], vdb_quads[i][1], vdb_quads[i][2], vdb_quads[i][3]};
+  return detail::vdb_polygons_to_mesh(std::move(points), tris, quads, strands.unit,
+                                      "voxel baseline");
+}
+
+}  // namespace hairfab

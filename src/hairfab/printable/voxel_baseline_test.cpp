@@ -1,0 +1,127 @@
+#include "hairfab/printable/voxel_baseline.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "hairfab/core/mesh_topology.h"
+#include "hairfab/geometry/mesh_distance.h"
+#include "hairfab/geometry/parametric_head.h"
+#include "hairfab/geometry/printability.h"
+#include "hairfab/strands/hairstyle_generator.h"
+#include "hairfab/testing/testing.h"
+#include "hairfab/util/error.h"
+
+namespace hairfab {
+namespace {
+
+// A dense little hairstyle (cm): 600 short strands.
+const Strands& dense_hairstyle() {
+  static const Strands s = [] {
+    const ParametricHead head;
+    HairstyleOptions o;
+    o.style = HairStyle::kShort;
+    o.count = 600;
+    o.points_per_strand = 16;
+    o.num_clumps = 30;
+    return generate_hairstyle(o, head);
+  }();
+  return s;
+}
+
+// Fraction of the strand points inside the mesh.
+double inside_fraction(const TriMesh& mesh, const Strands& s) {
+  const MeshDistance dist(mesh, {.require_closed = true});
+  std::size_t inside = 0;
+  for (const Vec3f& p : s.points) inside += dist.inside(p) ? 1 : 0;
+  return double(inside) / double(s.num_points());
+}
+
+TEST(VoxelBaselineTest, OutputIsClosedManifoldAndEnclosesTheHair) {
+  const Strands& s = dense_hairstyle();
+  VoxelOptions o;
+  o.voxel_size = 0.25;  // cm: 2.5 mm voxels on a ~20 cm hairstyle
+  o.iso = 0.1;
+  const TriMesh m = voxel_baseline(s, o);
+  EXPECT_EQ(m.unit, s.unit);
+  const MeshTopology topo(m);
+  EXPECT_TRUE(topo.is_closed());
+  EXPECT_TRUE(topo.non_manifold_edges().empty());
+  EXPECT_TRUE(topo.non_manifold_vertices().empty());
+  EXPECT_EQ(topo.num_inconsistently_oriented_edges(), 0u);
+  const PrintabilityReport r = check_printability(m);
+  EXPECT_TRUE(r.positive_volume);
+  EXPECT_TRUE(r.no_self_intersections) << r.self_intersecting_pairs << " pairs";
+  // The blur smooths away isolated strands but keeps the bulk.
+  EXPECT_GT(inside_fraction(m, s), 0.8);
+}
+
+TEST(VoxelBaselineTest, VoxelSizeSetsTheResolution) {
+  const Strands& s = dense_hairstyle();
+  VoxelOptions coarse;
+  coarse.voxel_size = 0.4;
+  coarse.iso = 0.1;
+  VoxelOptions fine = coarse;
+  fine.voxel_size = 0.2;
+  const TriMesh a = voxel_baseline(s, coarse);
+  const TriMesh b = voxel_baseline(s, fine);
+  // Face count grows like 1 / voxel^2 (a factor ~4 here).
+  EXPECT_GT(double(b.num_faces()), 2.5 * double(a.num_faces()));
+  // Every edge of the iso-surface is within a voxel diagonal.
+  for (const Face& f : b.faces)
+    for (int k = 0; k < 3; ++k)
+      ASSERT_LE((b.positions[f[k]] - b.positions[f[(k + 1) % 3]]).norm(), 0.2f * 1.75f);
+}
+
+TEST(VoxelBaselineTest, LowerIsoGivesALargerVolume) {
+  const Strands& s = dense_hairstyle();
+  VoxelOptions o;
+  o.voxel_size = 0.4;
+  o.iso = 0.3;
+  const double tight = voxel_baseline(s, o).signed_volume();
+  o.iso = 0.05;
+  const double loose = voxel_baseline(s, o).signed_volume();
+  EXPECT_GT(loose, tight);
+  EXPECT_GT(tight, 0.0);
+}
+
+TEST(VoxelBaselineTest, BadOptionsAreInvalidArgument) {
+  const Strands s = testing::make_helix_strands(20, 16);
+  auto run = [&](VoxelOptions o) { voxel_baseline(s, o); };
+  VoxelOptions o;
+  o.voxel_size = -1;
+  EXPECT_THROW(run(o), InvalidArgument);
+  o = {};
+  o.voxel_size = std::nan("");
+  EXPECT_THROW(run(o), InvalidArgument);
+  o = {};
+  o.blur_sigma_voxels = 0;
+  EXPECT_THROW(run(o), InvalidArgument);
+  o = {};
+  o.iso = 1.0;
+  EXPECT_THROW(run(o), InvalidArgument);
+  o.iso = 0.0;
+  EXPECT_THROW(run(o), InvalidArgument);
+}
+
+TEST(VoxelBaselineTest, AbsurdGridsAndBadStrandsAreInvalidData) {
+  const Strands s = testing::make_helix_strands(20, 16);
+  VoxelOptions o;
+  o.voxel_size = 1e-6;  // (2 / 1e-6)^3 voxels: refused before allocating
+  EXPECT_THROW(voxel_baseline(s, o), InvalidData);
+  EXPECT_THROW(voxel_baseline(Strands{}), InvalidData);
+  Strands nan = s;
+  nan.points[3].x() = std::numeric_limits<float>::infinity();
+  EXPECT_THROW(voxel_baseline(nan), InvalidData);
+  // One isolated strand blurs below the iso-value: a clear error, not an
+  // empty mesh.
+  const Strands one = testing::make_helix_strands(1, 16);
+  o.voxel_size = 0.01;
+  o.iso = 0.9;
+  EXPECT_THROW(voxel_baseline(one, o), InvalidData);
+}
+
+}  // namespace
+}  // namespace hairfab
