@@ -30,7 +30,7 @@ const Strands& generated_10k() {
 
 const Strands* sintel() {
   static const std::optional<Strands> s = []() -> std::optional<Strands> {
-    const std::filesystem::path p = std::filesystem::path(HAIRFAB_SHARED_DATA) / "hair/sintel.tfx";
+    const std::filesystem::path p = std::filesystem::path(HAIRFAB_SHARED_DATA) / "sintel.tfx";
     if (!std::filesystem::exists(p)) return std::nullopt;
     return io::read_strands(p);
   }();

@@ -33,7 +33,7 @@ struct Input {
 
 std::vector<Input> inputs(bool quick) {
   std::vector<Input> in;
-  const std::filesystem::path dir = std::filesystem::path(HAIRFAB_SHARED_DATA) / "hair";
+  const std::filesystem::path dir = std::filesystem::path(HAIRFAB_SHARED_DATA);
   for (const char* f : {"harolongo.data", "sintel.tfx", "ratboy_mohawk.tfx", "testhair1.tfx"})
     if (std::filesystem::exists(dir / f)) in.push_back({f, io::read_strands(dir / f)});
   const ParametricHead head;

@@ -5,6 +5,7 @@
 
 #include "hairfab/geometry/mesh_boolean.h"
 #include "hairfab/geometry/mesh_distance.h"
+#include "hairfab/geometry/mesh_wrap.h"
 #include "hairfab/printable/direction_field.h"
 #include "hairfab/util/log.h"
 #include "hairfab/util/parallel.h"
@@ -153,9 +154,22 @@ TriMesh make_printable(const Strands& strands, const TriMesh* head, const Printa
   TriMesh mesh = reconstruct(used, head, options, r);
   r.reconstructed_faces = mesh.num_faces();
   if (mesh.num_faces() == 0) throw NotPrintableError(method + ": the reconstruction is empty");
+  const TriMesh reconstructed = mesh;
   {
     ScopedStage stage(&r.stages, "repair");
     mesh = repair_mesh(mesh, options.repair, &r.repair);
+  }
+  if (const PrintabilityReport c = check_topology(mesh); !c.printable()) {
+    // Local repair was not enough (reconstructions can leave non-manifold,
+    // self-intersecting parts; cutting those apart leaves open pieces that
+    // repair drops): wrap the reconstruction as it came, which gives a
+    // watertight manifold surface by construction. alpha = 2 x the
+    // remeshing edge keeps the detail the remeshing would keep anyway;
+    // offset = edge / 4.
+    ScopedStage stage(&r.stages, "rewrap");
+    const double edge = edge_length_for_faces(reconstructed.area(), options.remeshing.target_faces);
+    r.notes.push_back("repair left defects (" + join_problems(c) + "); re-wrapped the surface");
+    mesh = wrap_mesh(reconstructed, 2 * edge, edge / 4);
   }
   // The hair's own surface, kept to tell hair from head after the union.
   std::optional<TriMesh> hair_surface;
