@@ -12,6 +12,7 @@
 #include "hairfab/geometry/parametric_head.h"
 #include "hairfab/geometry/printability.h"
 #include "hairfab/strands/hairstyle_generator.h"
+#include "hairfab/testing/hairstyles.h"
 #include "hairfab/testing/testing.h"
 #include "hairfab/util/error.h"
 
@@ -20,15 +21,7 @@ namespace {
 
 // A small short-haired style: a few hundred strands, 16 points each (cm).
 const Strands& small_hairstyle() {
-  static const Strands s = [] {
-    const ParametricHead head;
-    HairstyleOptions o;
-    o.style = HairStyle::kShort;
-    o.count = 300;
-    o.points_per_strand = 16;
-    o.num_clumps = 30;
-    return generate_hairstyle(o, head);
-  }();
+  static const Strands s = testing::generated_hairstyle(HairStyle::kShort, 300);
   return s;
 }
 

@@ -7,17 +7,14 @@
 #include "hairfab/core/mesh_topology.h"
 #include "hairfab/geometry/parametric_head.h"
 #include "hairfab/strands/hairstyle_generator.h"
+#include "hairfab/testing/hairstyles.h"
 #include "hairfab/testing/testing.h"
 
 namespace hairfab {
 namespace {
 
 Strands small_hairstyle(HairStyle style, std::size_t count = 600) {
-  HairstyleOptions o;
-  o.style = style;
-  o.count = count;
-  o.points_per_strand = 32;
-  return generate_hairstyle(o, ParametricHead{});
+  return testing::generated_hairstyle(style, count, /*points=*/32, /*clumps=*/300);
 }
 
 PrintableOptions fast_options(PrintableMethod method) {

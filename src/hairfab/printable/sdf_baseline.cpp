@@ -16,6 +16,7 @@
 // than a level-set motion by c (LevelSetFilter::offset: CFL-limited steps,
 // each renormalising the band) or a rebuild through a mesh.
 #include "hairfab/printable/sdf_baseline.h"
+#include "hairfab/printable/vdb_iso_surface.h"
 
 #include <openvdb/openvdb.h>
 #include <openvdb/tools/FastSweeping.h>
@@ -127,23 +128,7 @@ TriMesh sdf_baseline(const Strands& strands, const SdfOptions& options) {
     iso = -options.closing_voxels * dx;  // negative inside: erosion by c
   }
 
-  std::vector<openvdb::Vec3s> vdb_points;
-  std::vector<openvdb::Vec3I> vdb_tris;
-  std::vector<openvdb::Vec4I> vdb_quads;
-  openvdb::tools::volumeToMesh(*grid, vdb_points, vdb_tris, vdb_quads, iso, 0.0);
-  grid.reset();
-
-  std::vector<Vec3f> points(vdb_points.size());
-  for (std::size_t i = 0; i < vdb_points.size(); ++i)
-    points[i] = Vec3f(vdb_points[i].x(), vdb_points[i].y(), vdb_points[i].z());
-  std::vector<std::array<std::uint32_t, 3>> tris(vdb_tris.size());
-  for (std::size_t i = 0; i < vdb_tris.size(); ++i)
-    tris[i] = {vdb_tris[i][0], vdb_tris[i][1], vdb_tris[i][2]};
-  std::vector<std::array<std::uint32_t, 4>> quads(vdb_quads.size());
-  for (std::size_t i = 0; i < vdb_quads.size(); ++i)
-    quads[i] = {vdb_quads[i][0], vdb_quads[i][1], vdb_quads[i][2], vdb_quads[i][3]};
-  return detail::vdb_polygons_to_mesh(std::move(points), tris, quads, strands.unit,
-                                      "sdf baseline");
+  return detail::vdb_iso_surface(*grid, iso, strands.unit, "sdf baseline");
 }
 
 }  // namespace hairfab

@@ -10,6 +10,7 @@
 // own Filter::gaussian is four passes of one width, which only reaches
 // sigmas sqrt(4 w (w + 1) / 3) = 1.63, 2.83, 4.0, ... voxels.
 #include "hairfab/printable/voxel_baseline.h"
+#include "hairfab/printable/vdb_iso_surface.h"
 
 #include <openvdb/openvdb.h>
 #include <openvdb/tools/Filter.h>
@@ -125,6 +126,24 @@ TriMesh vdb_polygons_to_mesh(std::vector<Vec3f> points,
   return mesh;
 }
 
+TriMesh vdb_iso_surface(const openvdb::FloatGrid& grid, double iso, LengthUnit unit,
+                        const char* what) {
+  std::vector<openvdb::Vec3s> vdb_points;
+  std::vector<openvdb::Vec3I> vdb_tris;
+  std::vector<openvdb::Vec4I> vdb_quads;
+  openvdb::tools::volumeToMesh(grid, vdb_points, vdb_tris, vdb_quads, iso, 0.0);
+  std::vector<Vec3f> points(vdb_points.size());
+  for (std::size_t i = 0; i < vdb_points.size(); ++i)
+    points[i] = Vec3f(vdb_points[i].x(), vdb_points[i].y(), vdb_points[i].z());
+  std::vector<std::array<std::uint32_t, 3>> tris(vdb_tris.size());
+  for (std::size_t i = 0; i < vdb_tris.size(); ++i)
+    tris[i] = {vdb_tris[i][0], vdb_tris[i][1], vdb_tris[i][2]};
+  std::vector<std::array<std::uint32_t, 4>> quads(vdb_quads.size());
+  for (std::size_t i = 0; i < vdb_quads.size(); ++i)
+    quads[i] = {vdb_quads[i][0], vdb_quads[i][1], vdb_quads[i][2], vdb_quads[i][3]};
+  return vdb_polygons_to_mesh(std::move(points), tris, quads, unit, what);
+}
+
 }  // namespace detail
 
 void VoxelOptions::validate() const {
@@ -185,23 +204,7 @@ TriMesh voxel_baseline(const Strands& strands, const VoxelOptions& options) {
   }
 
   // 3. Iso-surface (adaptivity 0: uniform, watertight).
-  std::vector<openvdb::Vec3s> vdb_points;
-  std::vector<openvdb::Vec3I> vdb_tris;
-  std::vector<openvdb::Vec4I> vdb_quads;
-  openvdb::tools::volumeToMesh(*grid, vdb_points, vdb_tris, vdb_quads, options.iso, 0.0);
-  grid.reset();
-
-  std::vector<Vec3f> points(vdb_points.size());
-  for (std::size_t i = 0; i < vdb_points.size(); ++i)
-    points[i] = Vec3f(vdb_points[i].x(), vdb_points[i].y(), vdb_points[i].z());
-  std::vector<std::array<std::uint32_t, 3>> tris(vdb_tris.size());
-  for (std::size_t i = 0; i < vdb_tris.size(); ++i)
-    tris[i] = {vdb_tris[i][0], vdb_tris[i][1], vdb_tris[i][2]};
-  std::vector<std::array<std::uint32_t, 4>> quads(vdb_quads.size());
-  for (std::size_t i = 0; i < vdb_quads.size(); ++i)
-    quads[i] = {vdb_quads[i][0], vdb_quads[i][1], vdb_quads[i][2], vdb_quads[i][3]};
-  return detail::vdb_polygons_to_mesh(std::move(points), tris, quads, strands.unit,
-                                      "voxel baseline");
+  return detail::vdb_iso_surface(*grid, options.iso, strands.unit, "voxel baseline");
 }
 
 }  // namespace hairfab

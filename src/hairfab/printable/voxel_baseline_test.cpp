@@ -11,6 +11,7 @@
 #include "hairfab/geometry/parametric_head.h"
 #include "hairfab/geometry/printability.h"
 #include "hairfab/strands/hairstyle_generator.h"
+#include "hairfab/testing/hairstyles.h"
 #include "hairfab/testing/testing.h"
 #include "hairfab/util/error.h"
 
@@ -19,15 +20,7 @@ namespace {
 
 // A dense little hairstyle (cm): 600 short strands.
 const Strands& dense_hairstyle() {
-  static const Strands s = [] {
-    const ParametricHead head;
-    HairstyleOptions o;
-    o.style = HairStyle::kShort;
-    o.count = 600;
-    o.points_per_strand = 16;
-    o.num_clumps = 30;
-    return generate_hairstyle(o, head);
-  }();
+  static const Strands s = testing::generated_hairstyle(HairStyle::kShort, 600);
   return s;
 }
 
