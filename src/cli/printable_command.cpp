@@ -29,6 +29,7 @@ struct PrintableFlags {
   std::string up, front;
   std::size_t faces = 0;
   int poisson_depth = 0, poisson_threads = -1, remesh_iterations = 0;
+  double beta = -1;
   double max_thin = -1;
   bool merge_head = false, no_remesh = false, dir = false, ascii = false, no_thickness = false;
 
@@ -56,6 +57,7 @@ struct PrintableFlags {
     if (!edge.empty()) o.remesh_edge_mm = parse_length_mm(edge, "--edge");
     o.remesh = !no_remesh;
     if (poisson_depth != 0) o.chen.poisson.depth = poisson_depth;
+    if (beta >= 0) o.chen.scalp_offset.beta_fraction = beta;
     if (poisson_threads >= 0) o.chen.poisson.threads = poisson_threads;
     if (remesh_iterations != 0) o.remeshing.iterations = remesh_iterations;
     o.merge_head = merge_head;
@@ -190,6 +192,7 @@ Command make_printable_command() {
             app.add_option("--offset", f->offset, "wrap: offset at print size (default 0.7 x --min-wall)");
             app.add_option("--up", f->up, "chen: the input's up axis (+x..-z), default detected");
             app.add_option("--front", f->front, "chen: the input's front axis, default detected");
+            app.add_option("--beta", f->beta, "chen: scalp offset beta / scalp length (eq. 2; default 0.1, 0 = none)");
             app.add_option("--poisson-depth", f->poisson_depth, "chen: Poisson octree depth in [5, 12] (default 9)");
             app.add_option("--poisson-threads", f->poisson_threads, "chen: Poisson solver threads (0 = all cores; default 1)");
             app.add_option("--remesh-iterations", f->remesh_iterations, "Isotropic remeshing iterations in [1, 50] (default 3)");

@@ -159,7 +159,11 @@ TriMesh make_printable(const Strands& strands, const TriMesh* head, const Printa
     ScopedStage stage(&r.stages, "repair");
     mesh = repair_mesh(mesh, options.repair, &r.repair);
   }
-  if (const PrintabilityReport c = check_topology(mesh); !c.printable()) {
+  // Near-degenerate slivers alone are left to the remeshing, which
+  // collapses them; anything else that repair could not fix is re-wrapped.
+  if (const PrintabilityReport c = check_topology(mesh);
+      !(c.closed && c.edge_manifold && c.vertex_manifold && c.oriented && c.positive_volume &&
+        c.no_self_intersections && c.shells > 0)) {
     // Local repair was not enough (reconstructions can leave non-manifold,
     // self-intersecting parts; cutting those apart leaves open pieces that
     // repair drops): wrap the reconstruction as it came, which gives a
