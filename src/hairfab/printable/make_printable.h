@@ -4,9 +4,11 @@
 //
 // Stages: reconstruct (method `chen`: Chen et al. section 4; `wrap`: alpha
 // wrapping with an offset; `voxel`, `sdf`: the baselines of Chen et al.
-// Fig. 9) -> repair -> isotropic remeshing to the target face count (Chen et
-// al. section 4.2) -> repair again where remeshing broke something ->
-// optional union with the head -> direction field (Chen et al. section 5) ->
+// Fig. 9) -> repair -> re-wrap (alpha wrap of the reconstruction, only when
+// repair leaves non-manifold or self-intersecting parts) -> optional union
+// with the head -> isotropic remeshing to the target face count (Chen et
+// al. section 4.2; repaired, retried with shorter edges, or skipped when it
+// breaks the surface) -> direction field (Chen et al. section 5) ->
 // printability check at print size -> fidelity metrics. The output is never
 // returned unless it passes check_printability: the pipeline repairs, and
 // otherwise throws NotPrintableError with the failed checks.
