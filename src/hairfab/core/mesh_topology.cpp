@@ -18,42 +18,10 @@
 #include <utility>
 
 #include "hairfab/util/check.h"
+#include "hairfab/util/disjoint_sets.h"
 #include "hairfab/util/error.h"
 
 namespace hairfab {
-namespace {
-
-// Union-find with path halving and union by size.
-class DisjointSets {
- public:
-  void reset(std::size_t n) {
-    parent_.resize(n);
-    size_.assign(n, 1);
-    std::iota(parent_.begin(), parent_.end(), 0u);
-  }
-  std::uint32_t find(std::uint32_t x) {
-    while (parent_[x] != x) {
-      parent_[x] = parent_[parent_[x]];
-      x = parent_[x];
-    }
-    return x;
-  }
-  // True when a and b were in different sets.
-  bool unite(std::uint32_t a, std::uint32_t b) {
-    a = find(a);
-    b = find(b);
-    if (a == b) return false;
-    if (size_[a] < size_[b]) std::swap(a, b);
-    parent_[b] = a;
-    size_[a] += size_[b];
-    return true;
-  }
-
- private:
-  std::vector<std::uint32_t> parent_, size_;
-};
-
-}  // namespace
 
 MeshTopology::MeshTopology(const TriMesh& mesh)
     : num_vertices_(mesh.positions.size()), num_faces_(mesh.faces.size()) {

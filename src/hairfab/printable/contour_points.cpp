@@ -34,6 +34,7 @@
 
 #include "hairfab/strands/quickbundles.h"
 #include "hairfab/strands/resample.h"
+#include "hairfab/util/disjoint_sets.h"
 #include "hairfab/util/error.h"
 #include "hairfab/util/parallel.h"
 
@@ -49,33 +50,6 @@ using Point = K::Point_3;
 
 constexpr std::uint32_t kInfiniteCell = std::numeric_limits<std::uint32_t>::max();
 
-// Disjoint sets with path halving and union by size.
-class UnionFind {
- public:
-  explicit UnionFind(std::size_t n) : parent_(n), size_(n, 1) {
-    std::iota(parent_.begin(), parent_.end(), 0u);
-  }
-  std::uint32_t find(std::uint32_t x) {
-    while (parent_[x] != x) {
-      parent_[x] = parent_[parent_[x]];
-      x = parent_[x];
-    }
-    return x;
-  }
-  bool unite(std::uint32_t a, std::uint32_t b) {
-    a = find(a);
-    b = find(b);
-    if (a == b) return false;
-    if (size_[a] < size_[b]) std::swap(a, b);
-    parent_[b] = a;
-    size_[a] += size_[b];
-    return true;
-  }
-
- private:
-  std::vector<std::uint32_t> parent_;
-  std::vector<std::uint32_t> size_;
-};
 
 // Boundary of one cluster's alpha shape: indices (into the resampled
 // points) of its boundary vertices and their area-weighted outward normals.
@@ -142,7 +116,7 @@ ClusterBoundary cluster_boundary(const std::vector<Vec3f>& points,
   std::vector<std::pair<double, std::uint32_t>> order(num_cells);
   for (std::size_t c = 0; c < num_cells; ++c) order[c] = {alpha[c], static_cast<std::uint32_t>(c)};
   std::sort(order.begin(), order.end());
-  UnionFind sets(num_cells);
+  DisjointSets sets(num_cells);
   std::vector<char> added(num_cells, 0);
   std::size_t components = 0;
   double optimal = order.back().first;

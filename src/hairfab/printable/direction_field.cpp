@@ -1,7 +1,6 @@
 #include "hairfab/printable/direction_field.h"
 
-#include <nanoflann.hpp>
-
+#include "hairfab/printable/point_index.h"
 #include "hairfab/util/error.h"
 #include "hairfab/util/parallel.h"
 
@@ -23,33 +22,12 @@ std::vector<Vec3f> strand_tangents(const Strands& strands) {
   return tangents;
 }
 
-namespace {
-
-// nanoflann dataset adaptor over the strand points.
-struct PointCloud {
-  const std::vector<Vec3f>* points;
-  std::size_t kdtree_get_point_count() const { return points->size(); }
-  float kdtree_get_pt(std::size_t i, std::size_t dim) const { return (*points)[i][int(dim)]; }
-  template <class Box>
-  bool kdtree_get_bbox(Box&) const {
-    return false;
-  }
-};
-
-using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, PointCloud>,
-                                                   PointCloud, 3, std::uint32_t>;
-
-}  // namespace
 
 struct StrandPointIndex::Impl {
-  std::vector<Vec3f> points;
+  detail::PointIndex index;
   std::vector<Vec3f> tangents;
-  PointCloud cloud{&points};
-  KdTree tree{3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16)};
 
-  Impl(const Strands& strands) : points(strands.points), tangents(strand_tangents(strands)) {
-    tree.buildIndex();
-  }
+  explicit Impl(const Strands& strands) : index(strands.points), tangents(strand_tangents(strands)) {}
 };
 
 StrandPointIndex::StrandPointIndex(const Strands& strands) {
@@ -61,17 +39,11 @@ StrandPointIndex::StrandPointIndex(StrandPointIndex&&) noexcept = default;
 StrandPointIndex& StrandPointIndex::operator=(StrandPointIndex&&) noexcept = default;
 
 std::size_t StrandPointIndex::nearest(const Vec3f& p, float* distance) const {
-  std::uint32_t index = 0;
-  float d2 = 0.f;
-  nanoflann::KNNResultSet<float, std::uint32_t> result(1);
-  result.init(&index, &d2);
-  impl_->tree.findNeighbors(result, p.data(), nanoflann::SearchParams());
-  if (distance) *distance = std::sqrt(d2);
-  return index;
+  return impl_->index.nearest(p, distance);
 }
-const Vec3f& StrandPointIndex::point(std::size_t i) const { return impl_->points[i]; }
+const Vec3f& StrandPointIndex::point(std::size_t i) const { return impl_->index.points()[i]; }
 const Vec3f& StrandPointIndex::tangent(std::size_t i) const { return impl_->tangents[i]; }
-std::size_t StrandPointIndex::size() const { return impl_->points.size(); }
+std::size_t StrandPointIndex::size() const { return impl_->index.points().size(); }
 
 void embed_direction_field(TriMesh& mesh, const Strands& strands) {
   const StrandPointIndex index(strands);

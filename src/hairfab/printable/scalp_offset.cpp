@@ -2,7 +2,6 @@
 #include "hairfab/printable/scalp_offset.h"
 
 #include <Eigen/Geometry>
-#include <nanoflann.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -13,56 +12,12 @@
 #include <vector>
 
 #include "hairfab/geometry/mesh_distance.h"
+#include "hairfab/printable/point_index.h"
 #include "hairfab/util/error.h"
 #include "hairfab/util/parallel.h"
 
 namespace hairfab {
 namespace {
-
-// nanoflann dataset adaptor over a point vector.
-struct PointCloud {
-  const std::vector<Vec3f>* points;
-  std::size_t kdtree_get_point_count() const { return points->size(); }
-  float kdtree_get_pt(std::size_t i, std::size_t dim) const { return (*points)[i][int(dim)]; }
-  template <class Box>
-  bool kdtree_get_bbox(Box&) const {
-    return false;
-  }
-};
-using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, PointCloud>,
-                                                   PointCloud, 3, std::uint32_t>;
-
-// Nearest-point distances to a fixed point set.
-class NearestPoint {
- public:
-  explicit NearestPoint(std::vector<Vec3f> points)
-      : points_(std::move(points)), cloud_{&points_},
-        tree_(3, cloud_, nanoflann::KDTreeSingleIndexAdaptorParams(16)) {
-    tree_.buildIndex();
-  }
-  float distance(const Vec3f& p) const {
-    std::uint32_t index = 0;
-    float d2 = 0.f;
-    nanoflann::KNNResultSet<float, std::uint32_t> result(1);
-    result.init(&index, &d2);
-    tree_.findNeighbors(result, p.data(), nanoflann::SearchParams());
-    return std::sqrt(d2);
-  }
-  // Indices of the points within distance r of p.
-  std::vector<std::uint32_t> within(const Vec3f& p, float r) const {
-    std::vector<std::pair<std::uint32_t, float>> matches;
-    tree_.radiusSearch(p.data(), r * r, matches, nanoflann::SearchParams());
-    std::vector<std::uint32_t> out;
-    out.reserve(matches.size());
-    for (const auto& m : matches) out.push_back(m.first);
-    return out;
-  }
-
- private:
-  std::vector<Vec3f> points_;
-  PointCloud cloud_;
-  KdTree tree_;
-};
 
 std::vector<Vec3f> roots_of(const Strands& strands) {
   std::vector<Vec3f> roots;
@@ -101,7 +56,7 @@ float triangle_distance2(const Vec3f& p, const Vec3f& a, const Vec3f& b, const V
 // The head's faces within `band` of a root, as a mesh (all vertices kept);
 // nullopt when there are none.
 std::optional<TriMesh> scalp_faces(const TriMesh& head, const std::vector<Vec3f>& roots,
-                                   const NearestPoint& index, float band) {
+                                   const detail::PointIndex& index, float band) {
   std::vector<char> is_scalp(head.faces.size(), 0);
   parallel_for(0, head.faces.size(), [&](std::size_t f) {
     const Face& t = head.faces[f];
@@ -161,7 +116,7 @@ void compensate_scalp_offset(OrientedPoints& points, const Strands& calibrated,
   const double beta = options.beta_fraction * length;
   if (!(beta > 0)) return;
 
-  const NearestPoint root_index(roots);
+  const detail::PointIndex root_index(roots);
   std::optional<TriMesh> scalp;
   if (head && !head->faces.empty()) {
     head->validate();
