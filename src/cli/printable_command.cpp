@@ -193,7 +193,7 @@ Command make_printable_command() {
             app.add_option("--up", f->up, "chen: the input's up axis (+x..-z), default detected");
             app.add_option("--front", f->front, "chen: the input's front axis, default detected");
             app.add_option("--beta", f->beta, "chen: scalp offset beta / scalp length (eq. 2; default 0.1, 0 = none)");
-            app.add_option("--poisson-depth", f->poisson_depth, "chen: Poisson octree depth in [5, 12] (default 9)");
+            app.add_option("--poisson-depth", f->poisson_depth, "chen: Poisson octree depth in [5, 12] (default 8)");
             app.add_option("--poisson-threads", f->poisson_threads, "chen: Poisson solver threads (0 = all cores; default 1)");
             app.add_option("--remesh-iterations", f->remesh_iterations, "Isotropic remeshing iterations in [1, 50] (default 3)");
             app.add_option("--report", f->report, "Write the pipeline report (JSON)");

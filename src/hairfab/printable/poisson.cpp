@@ -15,18 +15,10 @@
 
 #include "hairfab/core/mesh_topology.h"
 #include "hairfab/util/error.h"
+#include "hairfab/util/rng.h"
 
 namespace hairfab {
 namespace {
-
-// SplitMix64 (Steele et al. 2014): a well-mixed hash of the point index, so
-// the jitter is deterministic and independent of the thread count.
-std::uint64_t splitmix64(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ull;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
-  return x ^ (x >> 31);
-}
 
 // Uniform in [-1, 1) from 21 bits of h starting at `shift`.
 double unit_from_bits(std::uint64_t h, int shift) {

@@ -14,14 +14,6 @@
 namespace hairfab {
 namespace {
 
-// SplitMix64 finaliser: a cheap, well-mixed hash for per-item tie breaks.
-std::uint64_t splitmix64(std::uint64_t z) {
-  z += 0x9E3779B97F4A7C15ull;
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
-}
-
 std::vector<Vec3f> roots_of(const Strands& s) {
   std::vector<Vec3f> r(s.num_strands(), Vec3f::Zero());
   for (std::size_t i = 0; i < r.size(); ++i)

@@ -9,6 +9,15 @@
 
 namespace hairfab {
 
+// SplitMix64 (Steele et al. 2014): a cheap, well-mixed 64-bit hash, for
+// deterministic per-item values that do not depend on thread scheduling.
+inline std::uint64_t splitmix64(std::uint64_t z) {
+  z += 0x9E3779B97F4A7C15ull;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
 class Rng {
  public:
   explicit Rng(std::uint64_t seed) : engine_(seed) {}
@@ -17,10 +26,7 @@ class Rng {
   // depend on thread scheduling.
   static Rng for_item(std::uint64_t seed, std::uint64_t item) {
     // SplitMix64 scrambling of (seed, item).
-    std::uint64_t z = seed + 0x9E3779B97F4A7C15ull * (item + 1);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return Rng(z ^ (z >> 31));
+    return Rng(splitmix64(seed + 0x9E3779B97F4A7C15ull * item));
   }
 
   // Uniform in [0, 1).
