@@ -58,15 +58,6 @@ MappedFile::~MappedFile() {
   if (data_) ::munmap(const_cast<char*>(data_), size_);
 }
 
-void write_file_bytes(const std::filesystem::path& path, std::string_view bytes) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out)
-    throw IoError(path.string(), std::string("cannot open for writing: ") + std::strerror(errno));
-  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-  out.close();
-  if (!out) throw IoError(path.string(), "write failed (disk full?)");
-}
-
 bool LineReader::next(std::string_view& line) {
   if (offset_ >= data_.size()) return false;
   std::size_t end = data_.find('\n', offset_);

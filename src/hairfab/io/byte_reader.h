@@ -165,9 +165,8 @@ struct Tokens {
 // Splits on spaces/tabs, skipping empty tokens.
 std::vector<std::string_view> split_tokens(std::string_view line);
 
-// Writes bytes to a file, throwing IoError (with the path) when opening or
-// writing fails. Text writers format into a string first, then call this.
-void write_file_bytes(const std::filesystem::path& path, std::string_view bytes);
+// Writers format into a string first, then hand it to
+// hairfab::write_bytes_atomically (util/atomic_file.h).
 
 // Appends the raw bytes of a trivially copyable value / array.
 template <typename T>

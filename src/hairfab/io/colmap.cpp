@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "hairfab/io/byte_reader.h"
+#include "hairfab/util/atomic_file.h"
 #include "hairfab/util/error.h"
 
 namespace hairfab::io {
@@ -290,9 +291,9 @@ void write_colmap_text(const Scene& scene, const std::filesystem::path& dir) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw IoError(dir.string(), "cannot create the folder: " + ec.message());
-  write_file_bytes(dir / "cameras.txt", cameras);
-  write_file_bytes(dir / "images.txt", images);
-  write_file_bytes(dir / "points3D.txt", points);
+  write_bytes_atomically(dir / "cameras.txt", cameras);
+  write_bytes_atomically(dir / "images.txt", images);
+  write_bytes_atomically(dir / "points3D.txt", points);
 }
 
 }  // namespace hairfab::io

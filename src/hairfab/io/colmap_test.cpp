@@ -6,8 +6,8 @@
 #include <cmath>
 #include <string>
 
-#include "hairfab/io/byte_reader.h"
 #include "hairfab/testing/testing.h"
+#include "hairfab/util/atomic_file.h"
 #include "hairfab/util/error.h"
 
 namespace hairfab::io {
@@ -153,7 +153,7 @@ TEST(ColmapText, ErrorsNameFileAndLine) {
 TEST(ColmapText, MissingFilesAreIoErrors) {
   testing::TempDir dir;
   EXPECT_THROW(read_colmap_text(dir.path()), IoError);
-  write_file_bytes(dir / "cameras.txt", kCameras);
+  write_bytes_atomically(dir / "cameras.txt", kCameras);
   try {
     read_colmap_text(dir.path());
     ADD_FAILURE() << "images.txt is missing";
@@ -190,15 +190,15 @@ TEST(ColmapText, TruncationsGiveOnlyHairfabErrors) {
       as_span(images), [&](std::span<const char> b) { parse_colmap_text(as_span(cameras), b); });
   // ...and every 4th prefix through real files in a folder.
   testing::TempDir dir;
-  write_file_bytes(dir / "images.txt", images);
+  write_bytes_atomically(dir / "images.txt", images);
   auto truncate_file = [&](const char* name) {
     return [&dir, name](std::span<const char> b) {
-      write_file_bytes(dir / name, std::string_view(b.data(), b.size()));
+      write_bytes_atomically(dir / name, std::string_view(b.data(), b.size()));
       read_colmap_text(dir.path());
     };
   };
   testing::expect_truncations_are_safe(as_span(cameras), truncate_file("cameras.txt"), 4);
-  write_file_bytes(dir / "cameras.txt", cameras);
+  write_bytes_atomically(dir / "cameras.txt", cameras);
   testing::expect_truncations_are_safe(as_span(images), truncate_file("images.txt"), 4);
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "hairfab/io/byte_reader.h"
+#include "hairfab/util/atomic_file.h"
 
 namespace hairfab::io {
 
@@ -22,7 +23,7 @@ std::string serialize_direction_field(const std::vector<Vec3f>& directions) {
 }
 
 void write_direction_field(const std::vector<Vec3f>& directions, const std::filesystem::path& path) {
-  write_file_bytes(path, serialize_direction_field(directions));
+  write_bytes_atomically(path, serialize_direction_field(directions));
 }
 
 std::vector<Vec3f> parse_direction_field(std::span<const char> bytes, const std::string& source) {

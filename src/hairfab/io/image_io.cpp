@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "hairfab/util/atomic_file.h"
 #include "hairfab/util/error.h"
 
 namespace hairfab::io {
@@ -141,13 +142,17 @@ void write_image(const Image& image, const std::filesystem::path& path) {
   else if (format == ImageFormat::kJpeg)
     params = {cv::IMWRITE_JPEG_QUALITY, 95};
   enable_openexr();
-  bool ok = false;
-  try {
-    ok = cv::imwrite(name, m, params);
-  } catch (const cv::Exception& e) {
-    throw IoError(name, std::string("OpenCV could not write the image: ") + e.what());
-  }
-  if (!ok) throw IoError(name, "cannot write the image (missing folder, no permission?)");
+  // OpenCV writes by file name: give it the temporary, which ends in the
+  // target's extension so that imwrite picks the same encoder.
+  write_file_atomically(path, [&](const std::filesystem::path& temp) {
+    bool ok = false;
+    try {
+      ok = cv::imwrite(temp.string(), m, params);
+    } catch (const cv::Exception& e) {
+      throw IoError(name, std::string("OpenCV could not write the image: ") + e.what());
+    }
+    if (!ok) throw IoError(name, "OpenCV could not encode or write the image");
+  });
 }
 
 }  // namespace hairfab::io

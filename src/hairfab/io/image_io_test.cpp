@@ -10,6 +10,7 @@
 
 #include "hairfab/io/byte_reader.h"
 #include "hairfab/testing/testing.h"
+#include "hairfab/util/atomic_file.h"
 #include "hairfab/util/error.h"
 
 namespace hairfab::io {
@@ -148,13 +149,13 @@ TEST(ImageIo, BadInputsAreIoErrors) {
   const auto missing = dir / "missing.png";
   expect_io_error([&] { read_image(missing); }, missing);
   const auto garbage = dir / "garbage.png";
-  write_file_bytes(garbage, "this is not a png at all, just some text bytes\n");
+  write_bytes_atomically(garbage, "this is not a png at all, just some text bytes\n");
   expect_io_error([&] { read_image(garbage); }, garbage);
   const auto empty = dir / "empty.exr";
-  write_file_bytes(empty, "");
+  write_bytes_atomically(empty, "");
   expect_io_error([&] { read_image(empty); }, empty);
   const auto bmp = dir / "x.bmp";
-  write_file_bytes(bmp, "BM");
+  write_bytes_atomically(bmp, "BM");
   expect_io_error([&] { read_image(bmp); }, bmp);
   expect_io_error([&] { write_image(Image(2, 2, 3), bmp); }, bmp);
   const auto zero = dir / "zero.png";
@@ -174,7 +175,7 @@ TEST(ImageIo, TruncatedPngIsSafe) {
   testing::expect_truncations_are_safe(
       bytes,
       [&](std::span<const char> b) {
-        write_file_bytes(path, std::string_view(b.data(), b.size()));
+        write_bytes_atomically(path, std::string_view(b.data(), b.size()));
         Image img = read_image(path);
         EXPECT_EQ(img.data.size(), 16u * 16u * 3u);
       },

@@ -10,6 +10,7 @@
 #include "hairfab/io/ply_strands.h"
 #include "hairfab/io/stl.h"
 #include "hairfab/io/threemf.h"
+#include "hairfab/util/atomic_file.h"
 
 namespace hairfab::io {
 namespace {
@@ -70,9 +71,9 @@ void write_mesh(const TriMesh& mesh, const std::filesystem::path& path,
   MeshFormat f = resolve_format(path, format);
   // Each writer validates the mesh itself.
   switch (f) {
-    case MeshFormat::kPly: return write_file_bytes(path, serialize_ply_mesh(mesh, options.ascii));
-    case MeshFormat::kObj: return write_file_bytes(path, serialize_obj_mesh(mesh));
-    case MeshFormat::kStl: return write_file_bytes(path, serialize_stl(mesh, options.ascii));
+    case MeshFormat::kPly: return write_bytes_atomically(path, serialize_ply_mesh(mesh, options.ascii));
+    case MeshFormat::kObj: return write_bytes_atomically(path, serialize_obj_mesh(mesh));
+    case MeshFormat::kStl: return write_bytes_atomically(path, serialize_stl(mesh, options.ascii));
     case MeshFormat::k3mf: return write_3mf(mesh, path);
   }
 }

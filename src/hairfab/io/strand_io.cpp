@@ -12,6 +12,7 @@
 #include "hairfab/io/ply_strands.h"
 #include "hairfab/io/tfx.h"
 #include "hairfab/io/usc_data.h"
+#include "hairfab/util/atomic_file.h"
 
 namespace hairfab::io {
 namespace {
@@ -111,7 +112,7 @@ std::string serialize_strands(const Strands& strands, StrandFormat format,
 void write_strands(const Strands& strands, const std::filesystem::path& path,
                    std::optional<StrandFormat> format, const StrandWriteOptions& options) {
   StrandFormat f = resolve_format(path, format);
-  write_file_bytes(path, serialize_strands(strands, f, options));
+  write_bytes_atomically(path, serialize_strands(strands, f, options));
 }
 
 }  // namespace hairfab::io

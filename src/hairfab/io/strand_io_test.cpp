@@ -8,6 +8,7 @@
 #include "hairfab/io/byte_reader.h"
 #include "hairfab/io/mesh_io.h"
 #include "hairfab/testing/testing.h"
+#include "hairfab/util/atomic_file.h"
 
 namespace hairfab::io {
 namespace {
@@ -85,7 +86,7 @@ TEST(StrandIo, FormatFromExtensionAndName) {
   EXPECT_THROW(read_strands("x.abc"), InvalidArgument);
   EXPECT_THROW(read_strands("/nonexistent/x.data"), IoError);
   testing::TempDir dir;
-  write_file_bytes(dir / "empty.data", "");
+  write_bytes_atomically(dir / "empty.data", "");
   EXPECT_THROW(read_strands(dir / "empty.data"), IoError);
 }
 

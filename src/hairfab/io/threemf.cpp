@@ -26,6 +26,7 @@
 #include "Model/COM/NMR_DLLInterfaces.h"
 #include "hairfab/core/image.h"
 #include "hairfab/io/byte_reader.h"
+#include "hairfab/util/atomic_file.h"
 #include "hairfab/util/error.h"
 
 namespace hairfab::io {
@@ -519,7 +520,7 @@ void write_3mf_impl(const TriMesh& mesh, const std::filesystem::path& path, cons
   std::string bytes(static_cast<std::size_t>(size), '\0');
   check(NMR::lib3mf_writer_writetobuffer(writer.get(), reinterpret_cast<BYTE*>(bytes.data()), size),
         writer.get(), "encoding the 3MF package");
-  write_file_bytes(path, bytes);
+  write_bytes_atomically(path, bytes);
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include "hairfab/core/mesh_topology.h"
 #include "hairfab/io/byte_reader.h"
 #include "hairfab/testing/testing.h"
+#include "hairfab/util/atomic_file.h"
 #include "hairfab/util/error.h"
 
 namespace hairfab::io {
@@ -119,14 +120,14 @@ void expect_io_error_with_path(const std::filesystem::path& path) {
 TEST(ThreeMf, BadFilesAreIoErrors) {
   testing::TempDir dir;
   expect_io_error_with_path(dir / "missing.3mf");
-  write_file_bytes(dir / "garbage.3mf", "PK\x03\x04 this is not really a zip archive");
+  write_bytes_atomically(dir / "garbage.3mf", "PK\x03\x04 this is not really a zip archive");
   expect_io_error_with_path(dir / "garbage.3mf");
-  write_file_bytes(dir / "empty.3mf", "");
+  write_bytes_atomically(dir / "empty.3mf", "");
   expect_io_error_with_path(dir / "empty.3mf");
   // A valid ZIP that is not a 3MF package: take a real 3MF and truncate it.
   write_3mf(colored_box(), dir / "box.3mf");
   std::vector<char> bytes = read_file_bytes(dir / "box.3mf");
-  write_file_bytes(dir / "half.3mf", std::string_view(bytes.data(), bytes.size() / 2));
+  write_bytes_atomically(dir / "half.3mf", std::string_view(bytes.data(), bytes.size() / 2));
   expect_io_error_with_path(dir / "half.3mf");
 }
 
@@ -212,7 +213,7 @@ const char* kTwoTriangles =
     R"(</triangles></mesh>)";
 
 TriMesh read_package(const testing::TempDir& dir, const std::string& bytes) {
-  write_file_bytes(dir / "hand.3mf", bytes);
+  write_bytes_atomically(dir / "hand.3mf", bytes);
   return read_3mf(dir / "hand.3mf");
 }
 
@@ -296,7 +297,7 @@ TEST(ThreeMf, MalformedModelsAreIoErrors) {
       "<<<",
   };
   for (const std::string& resources : bad) {
-    write_file_bytes(dir / "bad.3mf",
+    write_bytes_atomically(dir / "bad.3mf",
                      package_3mf(model_xml("millimeter", resources, R"(<item objectid="1"/>)")));
     expect_io_error_with_path(dir / "bad.3mf");
   }
@@ -318,11 +319,11 @@ TEST(ThreeMf, InstancingBombIsRejectedBeforeExpanding) {
     resources += "</components></object>";
   }
   testing::TempDir dir;
-  write_file_bytes(dir / "bomb.3mf",
+  write_bytes_atomically(dir / "bomb.3mf",
                    package_3mf(model_xml("millimeter", resources, R"(<item objectid="15"/>)")));
   expect_io_error_with_path(dir / "bomb.3mf");
   // One level of instancing is fine and really instances.
-  write_file_bytes(dir / "ok.3mf",
+  write_bytes_atomically(dir / "ok.3mf",
                    package_3mf(model_xml("millimeter", resources, R"(<item objectid="2"/>)")));
   TriMesh m = read_3mf(dir / "ok.3mf");
   EXPECT_EQ(m.num_vertices(), 9u);
@@ -335,7 +336,7 @@ TEST(ThreeMf, TruncationsAndBitFlipsGiveOnlyHairfabErrors) {
   std::vector<char> bytes = read_file_bytes(dir / "box.3mf");
   const auto path = dir / "m.3mf";
   auto parse = [&](std::span<const char> b) {
-    write_file_bytes(path, std::string_view(b.data(), b.size()));
+    write_bytes_atomically(path, std::string_view(b.data(), b.size()));
     TriMesh m = read_3mf(path);
     m.validate();  // whatever comes back is a consistent mesh
   };
