@@ -141,9 +141,10 @@ TEST(ObjMesh, ReadsRealHeads) {
     const char* name;
     std::size_t vertices, faces;
   };
-  for (Case c : {Case{"sintel_head.obj", 3046, 5952}, Case{"wig_head.obj", 964, 128 + 2 * 896}}) {
+  const Case cases[] = {{"sintel_head.obj", 3046, 5952}, {"wig_head.obj", 964, 128 + 2 * 896}};
+  for (const Case& c : cases) HAIRFAB_REQUIRE_SHARED_DATA(c.name);
+  for (const Case& c : cases) {
     SCOPED_TRACE(c.name);
-    if (!std::filesystem::exists(testing::shared_data(c.name))) GTEST_SKIP() << c.name << " not found";
     std::vector<char> bytes = read_file_bytes(testing::shared_data(c.name));
     EXPECT_TRUE(obj_has_faces(bytes));
     TriMesh m = parse_obj_mesh(bytes, c.name);

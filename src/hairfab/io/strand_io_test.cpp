@@ -96,8 +96,8 @@ TEST(StrandIo, ReadsEveryRealFile) {
     std::size_t strands;
   } files[] = {{"harolongo.data", 7905}, {"sintel.tfx", 11400}, {"ratboy_mohawk.tfx", 0},
                {"testhair1.tfx", 0}};
+  for (const auto& f : files) HAIRFAB_REQUIRE_SHARED_DATA(f.name);
   for (const auto& f : files) {
-    if (!std::filesystem::exists(testing::shared_data(f.name))) continue;
     SCOPED_TRACE(f.name);
     Strands s = read_strands(testing::shared_data(f.name));
     EXPECT_NO_THROW(s.validate({.allow_empty_strands = true}));
@@ -109,17 +109,17 @@ TEST(StrandIo, ReadsEveryRealFile) {
 }
 
 TEST(MeshIo, ReadsRealHeadsAndDetectsContent) {
-  for (const char* name : {"Bangs_head.ply", "sintel_head.obj", "wig_head.obj"}) {
-    if (!std::filesystem::exists(testing::shared_data(name))) continue;
+  const char* heads[] = {"Bangs_head.ply", "sintel_head.obj", "wig_head.obj"};
+  for (const char* name : heads) HAIRFAB_REQUIRE_SHARED_DATA(name);
+  HAIRFAB_REQUIRE_SHARED_DATA("Bangs_100_binary.ply");
+  for (const char* name : heads) {
     SCOPED_TRACE(name);
     EXPECT_EQ(detect_content(testing::shared_data(name)), FileContent::kMesh);
     TriMesh m = read_mesh(testing::shared_data(name));
     EXPECT_NO_THROW(m.validate());
     EXPECT_GT(m.num_faces(), 100u);
   }
-  if (std::filesystem::exists(testing::shared_data("Bangs_100_binary.ply"))) {
-    EXPECT_EQ(detect_content(testing::shared_data("Bangs_100_binary.ply")), FileContent::kStrands);
-  }
+  EXPECT_EQ(detect_content(testing::shared_data("Bangs_100_binary.ply")), FileContent::kStrands);
 }
 
 TEST(MeshIo, EveryFormatRoundTripsTheBox) {
