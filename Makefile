@@ -20,7 +20,10 @@ configure: deps $(BUILD_DIR)/CMakeCache.txt
 build: configure
 	cmake --build $(BUILD_DIR) -j $(JOBS)
 
-demo: build
+# The demo needs the CLI only: a newcomer's first run does not wait for the
+# test suite and the benchmarks to compile.
+demo: configure
+	cmake --build $(BUILD_DIR) -j $(JOBS) --target hairfab
 	$(BUILD_DIR)/src/cli/hairfab demo -o demo_out
 
 test: build

@@ -4,7 +4,7 @@
 // field).
 #include <benchmark/benchmark.h>
 
-#include "hairfab/geometry/parametric_head.h"
+#include "hairfab/spatial/parametric_head.h"
 #include "hairfab/strands/hairstyle_generator.h"
 
 namespace {

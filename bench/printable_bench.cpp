@@ -10,7 +10,7 @@
 
 #include <filesystem>
 
-#include "hairfab/geometry/parametric_head.h"
+#include "hairfab/spatial/parametric_head.h"
 #include "hairfab/io/strand_io.h"
 #include "hairfab/printable/make_printable.h"
 #include "hairfab/strands/hairstyle_generator.h"

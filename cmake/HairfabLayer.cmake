@@ -12,6 +12,8 @@ function(hairfab_add_layer name)
   add_library(hairfab_${name} STATIC ${sources})
   add_library(hairfab::${name} ALIAS hairfab_${name})
   target_include_directories(hairfab_${name} PUBLIC "${PROJECT_SOURCE_DIR}/src")
+  # The Python module (a shared object) links these static libraries.
+  set_target_properties(hairfab_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
   target_link_libraries(hairfab_${name} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
   hairfab_target_defaults(hairfab_${name})
   if(HAIRFAB_BUILD_TESTS AND tests)
@@ -27,7 +29,9 @@ function(hairfab_add_layer name)
 endfunction()
 
 function(hairfab_target_defaults target)
-  target_compile_options(${target} PRIVATE -Wall -Wextra -Wno-unused-parameter)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wno-unused-parameter
+                         # designated initializers of FieldInfo name only what they set
+                         -Wno-missing-field-initializers)
   if(HAIRFAB_SANITIZE)
     target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer)
     target_link_options(${target} PRIVATE -fsanitize=address,undefined)

@@ -12,7 +12,7 @@
 #include "hairfab/render/hair_renderer.h"
 #include "hairfab/render/mesh_renderer.h"
 #include "report_json.h"
-#include "hairfab/geometry/parametric_head.h"
+#include "hairfab/spatial/parametric_head.h"
 #include "hairfab/strands/hairstyle_generator.h"
 #include "hairfab/strands/strand_stats.h"
 #include "hairfab/strands/subsample.h"

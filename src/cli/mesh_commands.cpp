@@ -2,7 +2,7 @@
 #include <cstdio>
 
 #include "command.h"
-#include "hairfab/geometry/mesh_distance.h"
+#include "hairfab/spatial/mesh_distance.h"
 #include "hairfab/strands/penetration.h"
 #include "hairfab/strands/tubify.h"
 

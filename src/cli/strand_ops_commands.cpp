@@ -11,7 +11,7 @@
 #include "hairfab/strands/smooth.h"
 #include "hairfab/strands/subsample.h"
 #include "hairfab/strands/transform.h"
-#include "hairfab/geometry/mesh_distance.h"
+#include "hairfab/spatial/mesh_distance.h"
 
 namespace hairfab::cli {
 

@@ -3,16 +3,26 @@ add_library(hairfab_testing INTERFACE)
 add_library(hairfab::testing ALIAS hairfab_testing)
 target_include_directories(hairfab_testing INTERFACE "${PROJECT_SOURCE_DIR}/src")
 
-hairfab_add_layer(util PUBLIC_DEPS Threads::Threads TBB::tbb)
+hairfab_add_layer(util PUBLIC_DEPS Threads::Threads TBB::tbb nlohmann_json::nlohmann_json)
 hairfab_add_layer(core PUBLIC_DEPS hairfab::util Eigen3::Eigen)
-hairfab_add_layer(geometry PUBLIC_DEPS hairfab::core
-                  PRIVATE_DEPS CGAL::CGAL embree nanoflann::nanoflann)
 hairfab_add_layer(io PUBLIC_DEPS hairfab::core PRIVATE_DEPS PkgConfig::LIB3MF ${OpenCV_LIBS}
                   TEST_DEPS ${OpenCV_LIBS})
 target_include_directories(hairfab_io SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
-hairfab_add_layer(strands PUBLIC_DEPS hairfab::core hairfab::geometry TEST_DEPS hairfab::io)
-hairfab_add_layer(render PUBLIC_DEPS hairfab::geometry PRIVATE_DEPS embree
-                  TEST_DEPS hairfab::strands)
+# Head models, the one point index (nanoflann, header-only: PUBLIC), the one
+# triangle BVH (MeshDistance), ray casting and the Embree device.
+hairfab_add_layer(spatial PUBLIC_DEPS hairfab::core nanoflann::nanoflann PRIVATE_DEPS embree)
+hairfab_add_layer(strands PUBLIC_DEPS hairfab::spatial TEST_DEPS hairfab::io)
+# Mesh processing: repair, remesh, union, wrap (CGAL), printability.
+hairfab_add_layer(geometry PUBLIC_DEPS hairfab::spatial PRIVATE_DEPS CGAL::CGAL)
+hairfab_add_layer(render PUBLIC_DEPS hairfab::strands PRIVATE_DEPS embree)
 hairfab_add_layer(printable PUBLIC_DEPS hairfab::geometry hairfab::strands
-                  PRIVATE_DEPS CGAL::CGAL Open3D::Open3D OpenVDB::openvdb nanoflann::nanoflann
+                  PRIVATE_DEPS CGAL::CGAL Open3D::Open3D OpenVDB::openvdb
                   TEST_DEPS hairfab::io)
+
+# The layer order of docs/architecture.md holds: no file includes a layer
+# above its own (and the checker itself is shown to catch a violation).
+if(HAIRFAB_BUILD_TESTS)
+  add_test(NAME layers COMMAND python3 ${PROJECT_SOURCE_DIR}/tests/check_layers.py ${PROJECT_SOURCE_DIR})
+  add_test(NAME layers_self_test COMMAND python3 ${PROJECT_SOURCE_DIR}/tests/check_layers.py --self-test
+           ${PROJECT_SOURCE_DIR})
+endif()

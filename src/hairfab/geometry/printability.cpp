@@ -14,7 +14,7 @@
 #include <utility>
 
 #include "hairfab/core/mesh_topology.h"
-#include "hairfab/geometry/ray_caster.h"
+#include "hairfab/spatial/ray_caster.h"
 #include "hairfab/util/error.h"
 #include "hairfab/util/parallel.h"
 

@@ -204,15 +204,12 @@ TEST(Printability, SphereHasNoFalseIntersections) {
   EXPECT_TRUE(r.printable());
 }
 
-TEST(Printability, LargeSphereIsFast) {
+// Speed: bench/check_bench.cpp.
+TEST(Printability, LargeSphereIsPrintable) {
   const TriMesh m = make_octasphere(7);  // 131072 faces
-  const auto t0 = std::chrono::steady_clock::now();
   const PrintabilityReport r = check_printability(m);
-  const double s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("check_printability on %zu faces: %.3f s\n", m.num_faces(), s);
   EXPECT_TRUE(r.printable());
-  EXPECT_LT(s, 20.0);  // generous: sanitizer and debug builds
+  EXPECT_EQ(r.self_intersecting_pairs, 0u);
 }
 
 TEST(Printability, DentedSphereIntersects) {
@@ -405,26 +402,17 @@ TEST(PrintabilityThickness, OptionsValidate) {
   EXPECT_THROW(check_printability(unit_box(), thickness_options(-5, 0.8)), InvalidArgument);
 }
 
-TEST(PrintabilityThickness, SphereTiming) {
+// Speed: bench/check_bench.cpp.
+TEST(PrintabilityThickness, LargeSphereIsThickEverywhere) {
   const TriMesh m = make_octasphere(6);  // 32768 faces
-  PrintabilityOptions plain;
-  plain.check_self_intersections = false;
-  PrintabilityOptions thick = plain;
+  PrintabilityOptions thick;
+  thick.check_self_intersections = false;
   thick.print_height_mm = 200.0;
-  auto time = [&](const PrintabilityOptions& o, PrintabilityReport* r) {
-    const auto t0 = std::chrono::steady_clock::now();
-    *r = check_printability(m, o);
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  };
-  PrintabilityReport a, b;
-  const double t_plain = time(plain, &a);
-  const double t_thick = time(thick, &b);
-  std::printf("thickness on %zu faces: %.3f s (topology alone %.3f s)\n", m.num_faces(),
-              t_thick - t_plain, t_plain);
+  const PrintabilityReport b = check_printability(m, thick);
   EXPECT_TRUE(b.thickness_checked);
   EXPECT_EQ(b.thin_fraction, 0.0);
+  EXPECT_NEAR(b.min_thickness_mm, 200.0, 2.0);  // a sphere's inward ray crosses its diameter
   EXPECT_TRUE(b.printable());
-  EXPECT_LT(t_thick, 20.0);  // generous: sanitizer and debug builds
 }
 
 // External clients ----------------------------------------------------------

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "hairfab/geometry/parametric_head.h"
+#include "hairfab/spatial/parametric_head.h"
 #include "hairfab/io/strand_io.h"
 #include "hairfab/strands/hairstyle_generator.h"
 #include "hairfab/testing/testing.h"

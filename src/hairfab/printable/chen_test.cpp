@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "hairfab/core/mesh_topology.h"
-#include "hairfab/geometry/mesh_distance.h"
-#include "hairfab/geometry/parametric_head.h"
+#include "hairfab/spatial/mesh_distance.h"
+#include "hairfab/spatial/parametric_head.h"
 #include "hairfab/io/strand_io.h"
 #include "hairfab/strands/hairstyle_generator.h"
 #include "hairfab/testing/testing.h"

@@ -6,7 +6,7 @@
 #include <limits>
 #include <vector>
 
-#include "hairfab/geometry/parametric_head.h"
+#include "hairfab/spatial/parametric_head.h"
 #include "hairfab/strands/hairstyle_generator.h"
 #include "hairfab/testing/testing.h"
 

@@ -1,6 +1,6 @@
 #include "hairfab/printable/direction_field.h"
 
-#include "hairfab/printable/point_index.h"
+#include "hairfab/spatial/point_index.h"
 #include "hairfab/util/error.h"
 #include "hairfab/util/parallel.h"
 

@@ -5,7 +5,7 @@
 #include <optional>
 
 #include "hairfab/geometry/mesh_boolean.h"
-#include "hairfab/geometry/mesh_distance.h"
+#include "hairfab/spatial/mesh_distance.h"
 #include "hairfab/geometry/mesh_wrap.h"
 #include "hairfab/printable/direction_field.h"
 #include "hairfab/util/log.h"

@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "hairfab/core/mesh_topology.h"
-#include "hairfab/geometry/parametric_head.h"
+#include "hairfab/spatial/parametric_head.h"
 #include "hairfab/strands/hairstyle_generator.h"
 #include "hairfab/testing/hairstyles.h"
 #include "hairfab/testing/testing.h"

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <vector>
 
-#include "hairfab/geometry/mesh_distance.h"
+#include "hairfab/spatial/mesh_distance.h"
 #include "hairfab/printable/direction_field.h"
 #include "hairfab/util/error.h"
 #include "hairfab/util/parallel.h"

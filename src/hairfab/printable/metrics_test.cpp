@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "hairfab/geometry/parametric_head.h"
+#include "hairfab/spatial/parametric_head.h"
 #include "hairfab/printable/direction_field.h"
 #include "hairfab/testing/testing.h"
 

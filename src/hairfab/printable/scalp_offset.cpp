@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "hairfab/geometry/mesh_distance.h"
-#include "hairfab/printable/point_index.h"
+#include "hairfab/spatial/mesh_distance.h"
+#include "hairfab/spatial/point_index.h"
 #include "hairfab/util/error.h"
 #include "hairfab/util/parallel.h"
 

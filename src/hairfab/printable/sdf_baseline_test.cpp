@@ -6,8 +6,8 @@
 #include <limits>
 #include <vector>
 
-#include "hairfab/geometry/mesh_distance.h"
-#include "hairfab/geometry/parametric_head.h"
+#include "hairfab/spatial/mesh_distance.h"
+#include "hairfab/spatial/parametric_head.h"
 #include "hairfab/geometry/printability.h"
 #include "hairfab/strands/hairstyle_generator.h"
 #include "hairfab/testing/hairstyles.h"

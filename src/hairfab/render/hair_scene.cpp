@@ -27,7 +27,7 @@
 #include <string>
 #include <vector>
 
-#include "hairfab/geometry/embree_device.h"
+#include "hairfab/spatial/embree_device.h"
 #include "hairfab/util/error.h"
 
 namespace hairfab {

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <string>
 
-#include "hairfab/geometry/ray_caster.h"
+#include "hairfab/spatial/ray_caster.h"
 #include "hairfab/util/error.h"
 #include "hairfab/util/parallel.h"
 #include "hairfab/util/rng.h"

@@ -31,7 +31,7 @@
 #include <cstddef>
 
 #include "hairfab/core/strands.h"
-#include "hairfab/geometry/mesh_distance.h"
+#include "hairfab/spatial/mesh_distance.h"
 
 namespace hairfab {
 

@@ -140,9 +140,9 @@ std::size_t wrong_roots(const Strands& fixed, const Strands& good) {
 }
 
 TEST(AutofixTest, RealHairstylesAreLeftAloneAndRepaired) {
-  HAIRFAB_REQUIRE_SHARED_DATA("harolongo.data");
-  for (const char* name : {"harolongo.data", "sintel.tfx", "ratboy_mohawk.tfx"}) {
-    if (!std::filesystem::exists(testing::shared_data(name))) continue;
+  const char* names[] = {"harolongo.data", "sintel.tfx", "ratboy_mohawk.tfx"};
+  for (const char* name : names) HAIRFAB_REQUIRE_SHARED_DATA(name);
+  for (const char* name : names) {
     const Strands good = io::read_strands(testing::shared_data(name));
     AutofixReport rep;
     EXPECT_EQ(autofix(good, {}, &rep), good) << name;

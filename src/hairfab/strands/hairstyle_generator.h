@@ -45,8 +45,8 @@
 
 #include "hairfab/core/strands.h"
 #include "hairfab/core/trimesh.h"
-#include "hairfab/geometry/mesh_head.h"
-#include "hairfab/geometry/parametric_head.h"
+#include "hairfab/spatial/mesh_head.h"
+#include "hairfab/spatial/parametric_head.h"
 
 namespace hairfab {
 

@@ -11,7 +11,7 @@
 #include <utility>
 #include <vector>
 
-#include "hairfab/geometry/mesh_distance.h"
+#include "hairfab/spatial/mesh_distance.h"
 #include "hairfab/testing/testing.h"
 #include "hairfab/util/error.h"
 

@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "hairfab/core/strands.h"
-#include "hairfab/geometry/mesh_distance.h"
+#include "hairfab/spatial/mesh_distance.h"
 
 namespace hairfab {
 

@@ -2,7 +2,6 @@
 
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cmath>
 
 #include "hairfab/io/mesh_io.h"
@@ -136,7 +135,7 @@ TEST(PenetrationTest, UnitMismatchAndBadOptionsThrow) {
   EXPECT_THROW(find_penetrations(unknown, md, {.max_iterations = 0}), InvalidArgument);
 }
 
-TEST(PenetrationTest, LargeInputIsFast) {
+TEST(PenetrationTest, LargeInputFindsTheCurledTips) {
   // Realistic layout: 10k strands of 100 points growing out of a head of
   // radius 1 from roots 0.01 below its surface, curling back against it at
   // the tips for some of them.
@@ -153,16 +152,10 @@ TEST(PenetrationTest, LargeInputIsFast) {
     }
     hair.add_strand(pts);
   }
+  // Speed: bench/strand_ops_bench.cpp (BM_Penetration10k).
   for (PenetrationOptions opt : {PenetrationOptions{}, PenetrationOptions{.margin = 0.01f}}) {
-    const auto t0 = std::chrono::steady_clock::now();
     const PenetrationReport r = find_penetrations(hair, md, opt);
-    const double ms =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     EXPECT_GT(r.num_points_inside, 0u);
-    EXPECT_LT(ms,
-              60000);  // a guard against pathological slowness, not a benchmark (sanitizer builds)
-    std::printf("find_penetrations 10k x 100 vs %zu faces (margin %g): %.1f ms, %zu inside\n",
-                md.num_faces(), opt.margin, ms, r.num_points_inside);
   }
 }
 

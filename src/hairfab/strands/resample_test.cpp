@@ -2,7 +2,6 @@
 
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cmath>
 
 #include "hairfab/strands/strand_stats.h"
@@ -126,26 +125,22 @@ TEST(ResampleTest, BadOptionsThrow) {
     resample(in, {.segment_length = -1});
     FAIL();
   } catch (const InvalidArgument& e) {
-    EXPECT_EQ(e.option(), "segment_length");
+    EXPECT_EQ(e.option(), "resample.segment_length");
+    EXPECT_STREQ(e.what(), "resample.segment_length must be > 0, got -1");
   }
 }
 
-TEST(ResampleTest, LargeInputIsFast) {
+// Speed: bench/strand_ops_bench.cpp (BM_Resample10kTo64).
+TEST(ResampleTest, LargeInputGivesEveryStrandItsPoints) {
   const Strands in = testing::make_helix_strands(10000, 100, 6);
   for (ResampleSpacing spacing : {ResampleSpacing::kArcLength, ResampleSpacing::kChord}) {
     ResampleOptions opt;
     opt.mode = ResampleMode::kPointCount;
     opt.num_points = 64;
     opt.spacing = spacing;
-    const auto t0 = std::chrono::steady_clock::now();
     const Strands out = resample(in, opt);
-    const double ms =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     EXPECT_EQ(out.num_points(), 640000u);
-    EXPECT_LT(ms,
-              60000);  // a guard against pathological slowness, not a benchmark (sanitizer builds)
-    std::printf("resample (%s) 10k x 100 -> 64: %.1f ms\n",
-                spacing == ResampleSpacing::kChord ? "chord" : "arc", ms);
+    for (std::size_t s = 0; s < out.num_strands(); s += 997) EXPECT_EQ(out.strand(s).size(), 64u);
   }
 }
 

@@ -2,7 +2,6 @@
 
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cmath>
 #include <vector>
 
@@ -120,21 +119,16 @@ TEST(StrandStatsTest, FormatAndFieldsAgreeWithStats) {
   EXPECT_EQ(find_field(fields, "has_colors"), 0);
 }
 
-TEST(StrandStatsTest, LargeInputIsFastAndDeterministic) {
+// Speed: bench/strand_ops_bench.cpp (BM_StrandStats10k).
+TEST(StrandStatsTest, LargeInputIsDeterministic) {
   const Strands s = testing::make_helix_strands(10000, 100, 3);
-  const auto t0 = std::chrono::steady_clock::now();
   const StrandStats a = compute_strand_stats(s);
-  const double ms =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   const StrandStats b = compute_strand_stats(s);
   EXPECT_EQ(a.strand_length.mean, b.strand_length.mean);
   EXPECT_EQ(a.segment_length.median, b.segment_length.median);
   EXPECT_EQ(a.mean_curvature, b.mean_curvature);
   EXPECT_EQ(a.num_segments, 10000u * 99u);
   EXPECT_GT(a.mean_curvature, 0);
-  EXPECT_LT(ms,
-            60000);  // a guard against pathological slowness, not a benchmark (sanitizer builds)
-  std::printf("compute_strand_stats on 10k x 100: %.1f ms\n", ms);
 }
 
 }  // namespace

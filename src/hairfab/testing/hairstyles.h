@@ -5,7 +5,7 @@
 #include <cmath>
 #include <vector>
 
-#include "hairfab/geometry/parametric_head.h"
+#include "hairfab/spatial/parametric_head.h"
 #include "hairfab/strands/hairstyle_generator.h"
 
 namespace hairfab::testing {

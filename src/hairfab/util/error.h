@@ -23,6 +23,11 @@ class InvalidArgument : public Error {
  public:
   InvalidArgument(const std::string& option, const std::string& reason)
       : Error(option + ": " + reason), option_(option) {}
+  // "chen.poisson.depth must be in [5, 12], got 14": the option's dotted
+  // path followed by the reason as one sentence (declared fields, util/options.h).
+  enum Sentence { kSentence };
+  InvalidArgument(const std::string& option, const std::string& reason, Sentence)
+      : Error(option + " " + reason), option_(option) {}
   const std::string& option() const { return option_; }
 
  private:

@@ -1,5 +1,5 @@
 // MeshHead: a head given as a triangle mesh, as a HeadModel.
-#include "hairfab/geometry/mesh_head.h"
+#include "hairfab/spatial/mesh_head.h"
 
 #include <algorithm>
 #include <string>

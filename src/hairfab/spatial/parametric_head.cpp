@@ -5,7 +5,7 @@
 // smooth minimum smin(a, b, k) = min(a, b) - h^2 k / 4, h = max(k - |a-b|, 0)/k.
 // The ellipsoid term is not an exact distance (it is exact on the surface and
 // of the right sign everywhere), which is why is_exact_distance() is false.
-#include "hairfab/geometry/parametric_head.h"
+#include "hairfab/spatial/parametric_head.h"
 
 #include <Eigen/Geometry>
 #include <algorithm>

@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "hairfab/core/trimesh.h"
-#include "hairfab/geometry/mesh_distance.h"
-#include "hairfab/geometry/parametric_head.h"
+#include "hairfab/spatial/mesh_distance.h"
+#include "hairfab/spatial/parametric_head.h"
 
 namespace hairfab {
 

@@ -1,10 +1,10 @@
-#include "hairfab/geometry/mesh_head.h"
+#include "hairfab/spatial/mesh_head.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "hairfab/geometry/parametric_head.h"
+#include "hairfab/spatial/parametric_head.h"
 #include "hairfab/util/error.h"
 
 namespace hairfab {

@@ -1,6 +1,6 @@
 // MeshDistance: BVH (binned SAH), Ericson's closest point on a triangle and
 // Baerentzen & Aanaes's angle-weighted pseudo-normals. See mesh_distance.h.
-#include "hairfab/geometry/mesh_distance.h"
+#include "hairfab/spatial/mesh_distance.h"
 
 #include <Eigen/Geometry>
 #include <algorithm>

@@ -1,5 +1,5 @@
 // The shared Embree device and ray helpers; see embree_device.h.
-#include "hairfab/geometry/embree_device.h"
+#include "hairfab/spatial/embree_device.h"
 
 #include <cmath>
 #include <string>

@@ -1,4 +1,4 @@
-#include "hairfab/geometry/mesh_distance.h"
+#include "hairfab/spatial/mesh_distance.h"
 
 #include <gtest/gtest.h>
 

@@ -8,7 +8,7 @@
 // pass per-query data to a filter: the context is the first member of a
 // larger struct), which rejects hits on that triangle while traversal goes on,
 // so the closest other hit is still found in one traversal.
-#include "hairfab/geometry/ray_caster.h"
+#include "hairfab/spatial/ray_caster.h"
 
 #include <embree3/rtcore.h>
 
@@ -18,7 +18,7 @@
 #include <string>
 #include <vector>
 
-#include "hairfab/geometry/embree_device.h"
+#include "hairfab/spatial/embree_device.h"
 #include "hairfab/util/error.h"
 
 namespace hairfab {

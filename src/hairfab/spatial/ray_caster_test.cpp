@@ -1,4 +1,4 @@
-#include "hairfab/geometry/ray_caster.h"
+#include "hairfab/spatial/ray_caster.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "hairfab/geometry/parametric_head.h"
+#include "hairfab/spatial/parametric_head.h"
 
 #include <gtest/gtest.h>
 
@@ -7,7 +7,7 @@
 #include <iostream>
 
 #include "hairfab/core/mesh_topology.h"
-#include "hairfab/geometry/mesh_distance.h"
+#include "hairfab/spatial/mesh_distance.h"
 #include "hairfab/util/error.h"
 
 namespace hairfab {
