@@ -1,7 +1,6 @@
 #include "hairfab/util/json.h"
 
-#include <fstream>
-
+#include "hairfab/util/atomic_file.h"
 #include "hairfab/util/error.h"
 
 namespace hairfab {
@@ -67,25 +66,7 @@ void flatten_json(const Json& j, const std::string& prefix, std::vector<std::pai
 }  // namespace detail
 
 void write_json_file(const Json& j, const std::filesystem::path& path) {
-  // Written beside the target and renamed into place: a failed write never
-  // leaves half a report under the target's name.
-  const std::filesystem::path temp = path.string() + ".tmp";
-  {
-    std::ofstream out(temp);
-    out << j.dump(2) << "\n";
-    out.flush();
-    if (!out) {
-      std::error_code ec;
-      std::filesystem::remove(temp, ec);
-      throw IoError(path.string(), "cannot write the JSON file");
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(temp, path, ec);
-  if (ec) {
-    std::filesystem::remove(temp, ec);
-    throw IoError(path.string(), "cannot write the JSON file: " + ec.message());
-  }
+  write_bytes_atomically(path, j.dump(2) + "\n");
 }
 
 }  // namespace hairfab
