@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "hairfab/io/byte_reader.h"
+#include "hairfab/io/point_list.h"
 
 namespace hairfab::io {
 namespace {
@@ -147,7 +148,8 @@ std::string shape_string(const std::vector<std::uint64_t>& shape) {
 
 }  // namespace
 
-Strands parse_npy_strands(std::span<const char> bytes, const std::string& source) {
+Strands parse_npy_strands(std::span<const char> bytes, const std::string& source,
+                          std::size_t points_per_strand) {
   ByteReader r(bytes, source);
   if (bytes.empty()) r.fail_at(0, "empty file (expected the .npy magic \\x93NUMPY)");
   const auto magic = r.read_bytes(std::min(kMagic.size(), bytes.size()), "magic");
@@ -177,9 +179,19 @@ Strands parse_npy_strands(std::span<const char> bytes, const std::string& source
     r.fail_at(header_at, "unsupported dtype '" + h.descr + "' (expected '<f4' or '<f8')");
   if (h.fortran_order)
     r.fail_at(header_at, "fortran_order True is not supported (expected a C-order array)");
-  if (h.shape.size() != 3 || h.shape[2] != 3)
+  const bool point_list = h.shape.size() == 2 && h.shape[1] == 3;
+  if (point_list && points_per_strand == 0)
+    r.fail_at(header_at, "shape " + shape_string(h.shape) +
+                             " is not (#strands, #points, 3); an (N, 3) point list needs a "
+                             "points-per-strand count");
+  if (!point_list && (h.shape.size() != 3 || h.shape[2] != 3))
     r.fail_at(header_at, "shape " + shape_string(h.shape) + " is not (#strands, #points, 3)");
-  const std::uint64_t S = h.shape[0], P = h.shape[1];
+  if (point_list && h.shape[0] > std::numeric_limits<std::uint32_t>::max())
+    r.fail_at(header_at, "more than 2^32-1 points in total");
+  if (point_list) point_list_offsets(h.shape[0], points_per_strand, source);  // throws unless divisible
+  // An (N, 3) point list is (N / points_per_strand, points_per_strand, 3) in C order.
+  const std::uint64_t S = point_list ? h.shape[0] / points_per_strand : h.shape[0];
+  const std::uint64_t P = point_list ? points_per_strand : h.shape[1];
   if (S > 0 && P == 0)
     r.fail_at(header_at, "shape " + shape_string(h.shape) + " has strands without points");
 

@@ -9,6 +9,7 @@
 // no attributes.
 #pragma once
 
+#include <cstddef>
 #include <span>
 #include <string>
 
@@ -22,7 +23,11 @@ namespace hairfab::io {
 // empty input, a bad magic or version, a malformed header dict, another
 // dtype, fortran_order True, another shape (#P = 0 with #S > 0 included),
 // truncated data, NaN/Inf points (naming strand and point) and trailing bytes.
-Strands parse_npy_strands(std::span<const char> bytes, const std::string& source);
+// An (N, 3) array (a point list, as trimesh writes) is refused unless
+// points_per_strand > 0: then consecutive groups of that many points form the
+// strands, and N must be a multiple of it (IoError naming N otherwise).
+Strands parse_npy_strands(std::span<const char> bytes, const std::string& source,
+                          std::size_t points_per_strand = 0);
 
 // The exact bytes of a version-1.0 .npy with a '<f4' C-order array of shape
 // (#S, #P, 3), header padded to 64 bytes as numpy does. No strands give shape

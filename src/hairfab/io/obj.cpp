@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "hairfab/io/byte_reader.h"
+#include "hairfab/io/point_list.h"
 
 namespace hairfab::io {
 namespace {
@@ -37,6 +38,7 @@ struct ObjReader {
   std::vector<std::uint32_t> strand_vertices;
   std::vector<std::uint32_t> offsets{0};
   std::size_t l_records = 0;
+  std::size_t f_records = 0;  // counted when reading strands, to refuse a mesh as a point list
 
   ObjReader(std::span<const char> bytes, const std::string& source, bool is_mesh)
       : lines(bytes, source), mesh(is_mesh) {}
@@ -172,8 +174,11 @@ struct ObjReader {
         vn.emplace_back(c[0], c[1], c[2]);
       } else if (kw == "vt") {
         ++vt;
-      } else if (kw == "f" && mesh) {
-        face(t);
+      } else if (kw == "f") {
+        if (mesh)
+          face(t);
+        else
+          ++f_records;
       } else if (kw == "l" && !mesh) {
         polyline(t);
       }
@@ -221,14 +226,24 @@ void append_unit(std::string& out, LengthUnit unit) {
 
 }  // namespace
 
-Strands parse_obj_strands(std::span<const char> bytes, const std::string& source) {
+Strands parse_obj_strands(std::span<const char> bytes, const std::string& source,
+                          std::size_t points_per_strand) {
   ObjReader r(bytes, source, /*is_mesh=*/false);
   r.run();
-  if (r.l_records == 0 && !r.v.empty())
-    throw IoError(source, "OBJ file has " + std::to_string(r.v.size()) +
-                              " vertices but no 'l' (polyline) records: no strands to read");
   Strands s;
   s.unit = r.unit;
+  if (r.l_records == 0 && !r.v.empty()) {
+    const std::string why = "OBJ file has " + std::to_string(r.v.size()) +
+                            " vertices but no 'l' (polyline) records: no strands to read";
+    if (r.f_records > 0) throw IoError(source, why + " (its 'f' records make it a mesh)");
+    if (points_per_strand == 0)
+      throw IoError(source, why + "; a plain point list needs a points-per-strand count");
+    // A point list: consecutive vertices form the strands.
+    s.offsets = point_list_offsets(r.v.size(), points_per_strand, source);
+    s.points = std::move(r.v);
+    s.colors = std::move(r.colors);
+    return s;
+  }
   s.offsets = std::move(r.offsets);
   s.points.resize(r.strand_vertices.size());
   for (std::size_t i = 0; i < s.points.size(); ++i) s.points[i] = r.v[r.strand_vertices[i]];

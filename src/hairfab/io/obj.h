@@ -24,6 +24,7 @@
 // OBJ form and are dropped.
 #pragma once
 
+#include <cstddef>
 #include <span>
 #include <string>
 
@@ -38,8 +39,12 @@ namespace hairfab::io {
 // continues that strand, so exporters that write one `l` per segment (as
 // Blender does for curves turned into edges) give whole strands. Throws
 // IoError (source, line, reason) on malformed records, indices out of range,
-// NaN/Inf coordinates, or vertices without any `l` record.
-Strands parse_obj_strands(std::span<const char> bytes, const std::string& source);
+// NaN/Inf coordinates, or vertices without any `l` record. A file of `v`
+// lines only (a point list) is read when points_per_strand > 0: consecutive
+// groups of that many vertices form the strands (IoError naming the vertex
+// count when it is not a multiple; a file with `f` records stays an error).
+Strands parse_obj_strands(std::span<const char> bytes, const std::string& source,
+                          std::size_t points_per_strand = 0);
 
 // "v" lines then one "l" per strand. Throws InvalidData when the strands do
 // not validate or a strand has fewer than 2 points (an OBJ polyline needs 2).

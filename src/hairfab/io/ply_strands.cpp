@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "hairfab/io/ply.h"
+#include "hairfab/io/point_list.h"
 
 namespace hairfab::io {
 namespace {
@@ -113,7 +114,8 @@ void permute(std::vector<T>& values, const std::vector<std::uint32_t>& order) {
 
 }  // namespace
 
-Strands parse_ply_strands(std::span<const char> bytes, const std::string& source) {
+Strands parse_ply_strands(std::span<const char> bytes, const std::string& source,
+                          std::size_t points_per_strand) {
   const PlyFile ply = parse_ply(bytes, source);
   const PlyElement* vertex = ply.find("vertex");
   if (!vertex) throw IoError(source, "PLY strand file has no 'vertex' element");
@@ -189,9 +191,14 @@ Strands parse_ply_strands(std::span<const char> bytes, const std::string& source
     permute(s.thickness, order);
     permute(s.transparency, order);
   } else if (np > 0) {
-    throw IoError(source,
-                  "PLY file has vertices but neither a 'strand' element with 'nsegs' nor an "
-                  "'edge' element: cannot tell where strands begin");
+    const std::string why =
+        "PLY file has vertices but neither a 'strand' element with 'nsegs' nor an "
+        "'edge' element: cannot tell where strands begin";
+    if (ply.find("face")) throw IoError(source, why + " (its 'face' element makes it a mesh)");
+    if (points_per_strand == 0)
+      throw IoError(source, why + "; a plain point list needs a points-per-strand count");
+    // A point list: consecutive vertices form the strands.
+    s.offsets = point_list_offsets(np, points_per_strand, source);
   }
   return s;
 }

@@ -23,6 +23,7 @@
 // in a comment "hairfab unit=cm".
 #pragma once
 
+#include <cstddef>
 #include <span>
 #include <string>
 
@@ -33,8 +34,13 @@ namespace hairfab::io {
 // Parses a PLY strand file held in `bytes`; `source` names it in errors.
 // Throws IoError (source, byte offset or line, reason) on malformed input:
 // bad header, truncated data, nsegs not summing to the vertex count, edge
-// indices out of range or branching, NaN/Inf coordinates.
-Strands parse_ply_strands(std::span<const char> bytes, const std::string& source);
+// indices out of range or branching, NaN/Inf coordinates. A file with a
+// vertex element but no strand or edge element (a point list, as trimesh
+// writes) is read when points_per_strand > 0: consecutive groups of that many
+// vertices form the strands (IoError naming the vertex count when it is not a
+// multiple; a file with a face element, a mesh, stays an error).
+Strands parse_ply_strands(std::span<const char> bytes, const std::string& source,
+                          std::size_t points_per_strand = 0);
 
 // The bytes of a PLY strand file (binary little endian unless ascii).
 // Throws InvalidData when the strands do not validate or a strand is empty

@@ -11,6 +11,7 @@
 #include "hairfab/io/obj.h"
 #include "hairfab/io/ply_strands.h"
 #include "hairfab/io/tfx.h"
+#include "hairfab/io/tfx_ascii.h"
 #include "hairfab/io/usc_data.h"
 #include "hairfab/util/atomic_file.h"
 
@@ -75,23 +76,36 @@ std::vector<StrandFormat> all_strand_formats() {
   return out;
 }
 
-Strands parse_strands(std::span<const char> bytes, StrandFormat format, const std::string& source) {
+void StrandReadOptions::validate() const {
+  if (points_per_strand == 1)
+    throw InvalidArgument("StrandReadOptions.points_per_strand",
+                          "must be 0 (off) or >= 2, got 1: a strand needs two points");
+  tfx_ascii.validate();
+}
+
+Strands parse_strands(std::span<const char> bytes, StrandFormat format, const std::string& source,
+                      const StrandReadOptions& options) {
+  options.validate();
+  const std::size_t n = options.points_per_strand;
   switch (format) {
     case StrandFormat::kUscData: return parse_usc_data(bytes, source);
     case StrandFormat::kCyHair: return parse_cyhair(bytes, source);
-    case StrandFormat::kTfx: return parse_tfx(bytes, source);
+    case StrandFormat::kTfx:
+      return is_tfx_ascii(bytes) ? parse_tfx_ascii(bytes, source, options.tfx_ascii)
+                                 : parse_tfx(bytes, source);
     case StrandFormat::kCt2Hair: return parse_ct2hair(bytes, source);
-    case StrandFormat::kPly: return parse_ply_strands(bytes, source);
-    case StrandFormat::kObj: return parse_obj_strands(bytes, source);
-    case StrandFormat::kNpy: return parse_npy_strands(bytes, source);
+    case StrandFormat::kPly: return parse_ply_strands(bytes, source, n);
+    case StrandFormat::kObj: return parse_obj_strands(bytes, source, n);
+    case StrandFormat::kNpy: return parse_npy_strands(bytes, source, n);
   }
   throw InternalError("unhandled strand format");
 }
 
-Strands read_strands(const std::filesystem::path& path, std::optional<StrandFormat> format) {
+Strands read_strands(const std::filesystem::path& path, std::optional<StrandFormat> format,
+                     const StrandReadOptions& options) {
   StrandFormat f = resolve_format(path, format);
   MappedFile file(path);
-  return parse_strands(file.bytes(), f, path.string());
+  return parse_strands(file.bytes(), f, path.string(), options);
 }
 
 std::string serialize_strands(const Strands& strands, StrandFormat format,
