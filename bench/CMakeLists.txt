@@ -1,9 +1,17 @@
+# Benchmarks of the lower layers link only those, so they build quickly.
+set(point_index_bench_layers hairfab::strands)
+set(self_intersection_bench_layers hairfab::geometry hairfab::strands)
+
 file(GLOB bench_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp")
 foreach(src ${bench_sources})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE hairfab::io hairfab::strands hairfab::printable hairfab::render
-                        benchmark::benchmark)
+  if(DEFINED ${name}_layers)
+    target_link_libraries(${name} PRIVATE ${${name}_layers} benchmark::benchmark)
+  else()
+    target_link_libraries(${name} PRIVATE hairfab::io hairfab::strands hairfab::printable
+                          hairfab::render benchmark::benchmark)
+  endif()
   target_compile_definitions(${name} PRIVATE HAIRFAB_SHARED_DATA="${HAIRFAB_SHARED_DATA}")
   hairfab_target_defaults(${name})
 endforeach()

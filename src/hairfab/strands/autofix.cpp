@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "hairfab/strands/point_grid.h"
+#include "hairfab/spatial/point_index.h"
 #include "hairfab/util/error.h"
 #include "hairfab/util/parallel.h"
 
@@ -133,19 +133,11 @@ void choose_roots(std::size_t ns, const std::vector<char>& keep_strand,
     constexpr int kNeighbors = 6;
     std::vector<char> next(n);
     for (int pass = 0; pass < 6; ++pass) {
-      const detail::PointGrid grid(roots, reach);
+      const detail::PointIndex index(roots);
       // Distance to the k-th nearest other root (infinite beyond `reach`):
       // small on the scalp, large away from it, adapting to local density.
       auto kth_distance = [&](const Vec3f& q, std::size_t self) {
-        std::array<float, kNeighbors> best;
-        best.fill(std::numeric_limits<float>::infinity());
-        grid.neighbors(q, reach, [&](std::uint32_t j, float d) {
-          if (j == self || d >= best.back()) return;
-          std::size_t k = kNeighbors - 1;
-          for (; k > 0 && best[k - 1] > d; --k) best[k] = best[k - 1];
-          best[k] = d;
-        });
-        return best.back();
+        return index.kth_nearest(q, kNeighbors, static_cast<std::uint32_t>(self), reach);
       };
       parallel_for(
           0, n,

@@ -16,6 +16,7 @@
 #include <limits>
 #include <string>
 
+#include "hairfab/spatial/point_index.h"
 #include "hairfab/util/check.h"
 #include "hairfab/util/error.h"
 #include "hairfab/util/parallel.h"
@@ -298,81 +299,6 @@ void resolve_collisions(const HeadModel& head, float margin, std::span<Vec3f> pt
   }
 }
 
-// Nearest guide root by a uniform grid with expanding ring search.
-class GuideIndex {
- public:
-  explicit GuideIndex(std::span<const ScalpSample> guides) : guides_(guides) {
-    Vec3f hi = Vec3f::Constant(-std::numeric_limits<float>::max());
-    lo_ = -hi;
-    for (const auto& g : guides) {
-      lo_ = lo_.cwiseMin(g.position);
-      hi = hi.cwiseMax(g.position);
-    }
-    const Vec3f extent = (hi - lo_).cwiseMax(Vec3f::Constant(1e-6f));
-    // About two guides per cell of the box volume; roots lie on a surface,
-    // so occupied cells hold a few.
-    cell_ = std::cbrt(extent.prod() / (2.f * static_cast<float>(guides.size())));
-    cell_ = std::max(cell_, extent.maxCoeff() / 256.f);
-    for (int a = 0; a < 3; ++a)
-      dims_[a] = std::max(1, static_cast<int>(std::ceil(extent[a] / cell_)));
-    std::vector<std::uint32_t> count(static_cast<std::size_t>(dims_[0]) * dims_[1] * dims_[2] + 1,
-                                     0);
-    for (const auto& g : guides) ++count[cell_index(cell_of(g.position)) + 1];
-    for (std::size_t c = 1; c < count.size(); ++c) count[c] += count[c - 1];
-    start_ = count;
-    items_.resize(guides.size());
-    for (std::uint32_t i = 0; i < guides.size(); ++i)
-      items_[count[cell_index(cell_of(guides[i].position))]++] = i;
-  }
-
-  std::uint32_t nearest(const Vec3f& p) const {
-    const std::array<int, 3> c = cell_of(p);
-    float best = std::numeric_limits<float>::infinity();
-    std::uint32_t best_index = 0;
-    const int max_ring = std::max({dims_[0], dims_[1], dims_[2]});
-    for (int r = 0; r <= max_ring; ++r) {
-      for (int x = c[0] - r; x <= c[0] + r; ++x)
-        for (int y = c[1] - r; y <= c[1] + r; ++y)
-          for (int z = c[2] - r; z <= c[2] + r; ++z) {
-            if (std::max({std::abs(x - c[0]), std::abs(y - c[1]), std::abs(z - c[2])}) != r)
-              continue;  // only the shell of ring r
-            if (x < 0 || y < 0 || z < 0 || x >= dims_[0] || y >= dims_[1] || z >= dims_[2])
-              continue;
-            const std::size_t cell = cell_index({x, y, z});
-            for (std::uint32_t k = start_[cell]; k < start_[cell + 1]; ++k) {
-              const std::uint32_t i = items_[k];
-              const float d = (guides_[i].position - p).squaredNorm();
-              if (d < best || (d == best && i < best_index)) {
-                best = d;
-                best_index = i;
-              }
-            }
-          }
-      // Cells of later rings are at least r cells away.
-      const float reach = static_cast<float>(r) * cell_;
-      if (best <= reach * reach) break;
-    }
-    return best_index;
-  }
-
- private:
-  std::array<int, 3> cell_of(const Vec3f& p) const {
-    std::array<int, 3> c;
-    for (int a = 0; a < 3; ++a)
-      c[a] = std::clamp(static_cast<int>(std::floor((p[a] - lo_[a]) / cell_)), 0, dims_[a] - 1);
-    return c;
-  }
-  std::size_t cell_index(const std::array<int, 3>& c) const {
-    return (static_cast<std::size_t>(c[2]) * dims_[1] + c[1]) * dims_[0] + c[0];
-  }
-
-  std::span<const ScalpSample> guides_;
-  Vec3f lo_;
-  float cell_ = 1.f;
-  int dims_[3] = {1, 1, 1};
-  std::vector<std::uint32_t> start_, items_;
-};
-
 }  // namespace
 
 // --- styles and options ---------------------------------------------------------
@@ -510,8 +436,13 @@ Strands generate_hairstyle(const HairstyleOptions& options, const HeadModel& hea
       8);
   // -1 / R^2 of the clump distance falloff (see kClumpReach).
   const float clump_falloff = -1.f / std::pow(kClumpReach * sp.length, 2.f);
-  std::optional<GuideIndex> guide_index;
-  if (num_guides > 0) guide_index.emplace(guide_roots);
+  // Each strand follows the guide whose root is nearest to its own.
+  std::optional<detail::PointIndex> guide_index;
+  if (num_guides > 0) {
+    std::vector<Vec3f> positions(num_guides);
+    for (std::size_t c = 0; c < num_guides; ++c) positions[c] = guide_roots[c].position;
+    guide_index.emplace(std::move(positions));
+  }
 
   const std::vector<ScalpSample> roots = head.sample_scalp(count, options.seed ^ kRootSalt);
   HAIRFAB_CHECK(roots.size() == count);

@@ -6,7 +6,7 @@
 #include <numeric>
 #include <string>
 
-#include "hairfab/strands/point_grid.h"
+#include "hairfab/spatial/point_index.h"
 #include "hairfab/util/error.h"
 #include "hairfab/util/parallel.h"
 #include "hairfab/util/rng.h"
@@ -79,7 +79,7 @@ std::vector<std::uint32_t> sample_elimination(const std::vector<Vec3f>& p, std::
   const float R = kth[probes / 2];
   if (!(R > 0) || !std::isfinite(R)) return random_subset(n, m, seed);
 
-  const detail::PointGrid grid(p, R);
+  const detail::PointIndex index(p);
   auto weight = [R](float d) {
     const float y = 1.f - d / R, y2 = y * y, y4 = y2 * y2;
     return y4 * y4;  // (1 - d / R)^8, Yuksel's alpha = 8
@@ -87,7 +87,7 @@ std::vector<std::uint32_t> sample_elimination(const std::vector<Vec3f>& p, std::
   std::vector<double> w(n, 0.0);
   parallel_for(0, n, [&](std::size_t i) {
     double sum = 0;
-    grid.neighbors(p[i], R, [&](std::uint32_t j, float d) {
+    index.for_each_within(p[i], R, [&](std::uint32_t j, float d) {
       if (j != i) sum += weight(d);
     });
     w[i] = sum;
@@ -123,7 +123,7 @@ std::vector<std::uint32_t> sample_elimination(const std::vector<Vec3f>& p, std::
     pos[heap[0]] = 0;
     heap.pop_back();
     if (!heap.empty()) sift_down(0);
-    grid.neighbors(p[top], R, [&](std::uint32_t j, float d) {
+    index.for_each_within(p[top], R, [&](std::uint32_t j, float d) {
       if (!alive[j]) return;  // includes top itself
       w[j] -= weight(d);
       sift_down(pos[j]);  // weight decreased: only moves down
