@@ -1,4 +1,4 @@
-// MeshDistance: BVH (binned SAH), Ericson's closest point on a triangle and
+// MeshDistance: the triangle BVH (TriangleBvh), Ericson's closest point on a triangle and
 // Baerentzen & Aanaes's angle-weighted pseudo-normals. See mesh_distance.h.
 #include "hairfab/spatial/mesh_distance.h"
 
@@ -7,7 +7,6 @@
 #include <array>
 #include <cmath>
 #include <limits>
-#include <numeric>
 #include <string>
 
 #include "hairfab/util/check.h"
@@ -88,19 +87,13 @@ inline float box_distance2(const Vec3f& p, const Vec3f& lo, const Vec3f& hi) {
   return d.squaredNorm();
 }
 
-inline float half_area(const Vec3f& lo, const Vec3f& hi) {
-  const Vec3f e = (hi - lo).cwiseMax(0.f);
-  return e.x() * e.y() + e.y() * e.z() + e.z() * e.x();
-}
-
 inline Vec3f normalized_or_zero(const Vec3d& v) {
   const double n = v.norm();
   return n > 0 ? Vec3f((v / n).cast<float>()) : Vec3f::Zero();
 }
 
-constexpr int kMaxSahDepth = 48;  // deeper nodes split at the median: depth stays logarithmic
-constexpr int kNumBins = 16;
-constexpr int kStackSize = 128;  // > kMaxSahDepth + log2(2^32) + 1
+// Nearest-first descent pushes at most two entries per level.
+constexpr int kStackSize = 2 * TriangleBvh::kMaxDepth + 2;
 
 }  // namespace
 
@@ -141,7 +134,15 @@ MeshDistance::MeshDistance(const TriMesh& mesh, const MeshDistanceOptions& optio
         "opposite), so inside/outside is undefined");
 
   compute_pseudo_normals();
-  build(options);
+  bvh_ = TriangleBvh(positions_, faces_, options.max_leaf_size);
+  // Triangles copied in leaf order.
+  tris_.resize(faces_.size());
+  for (std::size_t i = 0; i < faces_.size(); ++i) {
+    const std::uint32_t f = bvh_.order()[i];
+    const Face& t = faces_[f];
+    tris_[i] = {positions_[t[0]], positions_[t[1]], positions_[t[2]], face_normals_[f], f,
+                face_normals_[f].isZero()};
+  }
 }
 
 void MeshDistance::compute_pseudo_normals() {
@@ -196,116 +197,6 @@ void MeshDistance::compute_pseudo_normals() {
   }
 }
 
-void MeshDistance::build(const MeshDistanceOptions& options) {
-  const std::size_t nf = faces_.size();
-  std::vector<Vec3f> tlo(nf), thi(nf), cen(nf);
-  for (std::size_t f = 0; f < nf; ++f) {
-    const Face& t = faces_[f];
-    tlo[f] = positions_[t[0]].cwiseMin(positions_[t[1]]).cwiseMin(positions_[t[2]]);
-    thi[f] = positions_[t[0]].cwiseMax(positions_[t[1]]).cwiseMax(positions_[t[2]]);
-    cen[f] = 0.5f * (tlo[f] + thi[f]);
-  }
-  order_.resize(nf);
-  std::iota(order_.begin(), order_.end(), 0u);
-  nodes_.clear();
-  nodes_.reserve(2 * nf);
-  const std::uint32_t leaf = static_cast<std::uint32_t>(options.max_leaf_size);
-
-  // Recursion depth is bounded: SAH below kMaxSahDepth, then median splits
-  // (which halve the range) so at most kMaxSahDepth + 32 levels.
-  auto build_node = [&](auto& self, std::uint32_t begin, std::uint32_t end, int depth) -> void {
-    const std::uint32_t node = static_cast<std::uint32_t>(nodes_.size());
-    nodes_.push_back({});
-    Vec3f lo = Vec3f::Constant(std::numeric_limits<float>::max()), hi = -lo;
-    Vec3f clo = lo, chi = hi;
-    for (std::uint32_t i = begin; i < end; ++i) {
-      const std::uint32_t f = order_[i];
-      lo = lo.cwiseMin(tlo[f]);
-      hi = hi.cwiseMax(thi[f]);
-      clo = clo.cwiseMin(cen[f]);
-      chi = chi.cwiseMax(cen[f]);
-    }
-    nodes_[node].lo = lo;
-    nodes_[node].hi = hi;
-    const std::uint32_t count = end - begin;
-    if (count <= leaf) {
-      nodes_[node].first = begin;
-      nodes_[node].count = count;
-      return;
-    }
-    int axis;
-    (chi - clo).maxCoeff(&axis);
-    const float extent = chi[axis] - clo[axis];
-    std::uint32_t mid = begin + count / 2;
-    bool split_done = false;
-    if (extent > 0 && depth < kMaxSahDepth) {
-      // Binned SAH (Wald 2007): the plane minimising A_L N_L + A_R N_R.
-      struct Bin {
-        Vec3f lo = Vec3f::Constant(std::numeric_limits<float>::max());
-        Vec3f hi = Vec3f::Constant(-std::numeric_limits<float>::max());
-        std::uint32_t n = 0;
-      };
-      std::array<Bin, kNumBins> bins;
-      const float scale = kNumBins / extent;
-      auto bin_of = [&](std::uint32_t f) {
-        return std::clamp(static_cast<int>((cen[f][axis] - clo[axis]) * scale), 0, kNumBins - 1);
-      };
-      for (std::uint32_t i = begin; i < end; ++i) {
-        const std::uint32_t f = order_[i];
-        Bin& b = bins[bin_of(f)];
-        b.lo = b.lo.cwiseMin(tlo[f]);
-        b.hi = b.hi.cwiseMax(thi[f]);
-        ++b.n;
-      }
-      std::array<float, kNumBins> right_cost{};
-      Bin acc;
-      for (int b = kNumBins - 1; b > 0; --b) {
-        acc.lo = acc.lo.cwiseMin(bins[b].lo);
-        acc.hi = acc.hi.cwiseMax(bins[b].hi);
-        acc.n += bins[b].n;
-        right_cost[b] = acc.n ? half_area(acc.lo, acc.hi) * acc.n : 0.f;
-      }
-      Bin left;
-      float best = std::numeric_limits<float>::max();
-      int best_bin = -1;
-      for (int b = 1; b < kNumBins; ++b) {
-        left.lo = left.lo.cwiseMin(bins[b - 1].lo);
-        left.hi = left.hi.cwiseMax(bins[b - 1].hi);
-        left.n += bins[b - 1].n;
-        if (left.n == 0 || left.n == count) continue;
-        const float cost = half_area(left.lo, left.hi) * left.n + right_cost[b];
-        if (cost < best) best = cost, best_bin = b;
-      }
-      if (best_bin > 0) {
-        auto it = std::stable_partition(order_.begin() + begin, order_.begin() + end,
-                                        [&](std::uint32_t f) { return bin_of(f) < best_bin; });
-        mid = static_cast<std::uint32_t>(it - order_.begin());
-        split_done = mid > begin && mid < end;
-      }
-    }
-    if (!split_done) {
-      mid = begin + count / 2;
-      std::nth_element(order_.begin() + begin, order_.begin() + mid, order_.begin() + end,
-                       [&](std::uint32_t x, std::uint32_t y) {
-                         return cen[x][axis] != cen[y][axis] ? cen[x][axis] < cen[y][axis] : x < y;
-                       });
-    }
-    // Depth-first layout: the left child directly follows its parent.
-    self(self, begin, mid, depth + 1);
-    nodes_[node].first = static_cast<std::uint32_t>(nodes_.size());
-    nodes_[node].count = 0;
-    self(self, mid, end, depth + 1);
-  };
-  build_node(build_node, 0, static_cast<std::uint32_t>(nf), 0);
-  tris_.resize(nf);
-  for (std::size_t i = 0; i < nf; ++i) {
-    const std::uint32_t f = order_[i];
-    const Face& t = faces_[f];
-    tris_[i] = {positions_[t[0]],         positions_[t[1]], positions_[t[2]], face_normals_[f], f,
-                face_normals_[f].isZero()};
-  }
-}
-
 bool MeshDistance::query(const Vec3f& p, float& best_d2, Closest& best) const {
   struct Entry {
     std::uint32_t node;
@@ -313,7 +204,8 @@ bool MeshDistance::query(const Vec3f& p, float& best_d2, Closest& best) const {
   };
   std::array<Entry, kStackSize> stack;
   int sp = 0;
-  const float root_d2 = box_distance2(p, nodes_[0].lo, nodes_[0].hi);
+  const std::vector<TriangleBvh::Node>& nodes = bvh_.nodes();
+  const float root_d2 = box_distance2(p, nodes[0].lo, nodes[0].hi);
   if (root_d2 >= best_d2) return false;
   stack[sp++] = {0, root_d2};
   const LeafTriangle* best_tri = nullptr;
@@ -321,7 +213,7 @@ bool MeshDistance::query(const Vec3f& p, float& best_d2, Closest& best) const {
   while (sp > 0) {
     const Entry e = stack[--sp];
     if (e.d2 >= best_d2) continue;  // the bound shrank since the push
-    const Node& node = nodes_[e.node];
+    const TriangleBvh::Node& node = nodes[e.node];
     if (node.count > 0) {
       for (std::uint32_t i = node.first; i < node.first + node.count; ++i) {
         const LeafTriangle& t = tris_[i];
@@ -339,8 +231,8 @@ bool MeshDistance::query(const Vec3f& p, float& best_d2, Closest& best) const {
       continue;
     }
     const std::uint32_t l = e.node + 1, r = node.first;
-    const float dl = box_distance2(p, nodes_[l].lo, nodes_[l].hi);
-    const float dr = box_distance2(p, nodes_[r].lo, nodes_[r].hi);
+    const float dl = box_distance2(p, nodes[l].lo, nodes[l].hi);
+    const float dr = box_distance2(p, nodes[r].lo, nodes[r].hi);
     HAIRFAB_DCHECK(sp + 2 <= kStackSize);
     // Push the farther child first so the nearer one is searched first.
     if (dl <= dr) {

@@ -1,8 +1,8 @@
 // MeshDistance: closest points, unsigned and signed distances from points to
 // a triangle mesh, answered by an axis-aligned bounding-volume hierarchy.
 //
-// - BVH over triangle bounds, built by binned surface-area heuristic (SAH)
-//   splits; queries descend nearest child first and prune by box distance.
+// - The triangle BVH (TriangleBvh, binned SAH); queries descend nearest
+//   child first and prune by box distance.
 // - Exact point-triangle distance: Ericson, Real-Time Collision Detection
 //   (2005), 5.1.5 "Closest point on triangle to point" (Voronoi regions).
 // - Sign: angle-weighted pseudo-normals of the closest feature (face, edge or
@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "hairfab/core/trimesh.h"
+#include "hairfab/spatial/triangle_bvh.h"
 
 namespace hairfab {
 
@@ -69,12 +70,6 @@ class MeshDistance {
   LengthUnit unit() const { return unit_; }
 
  private:
-  struct Node {
-    Vec3f lo = Vec3f::Zero(), hi = Vec3f::Zero();  // bounds of the subtree
-    std::uint32_t first = 0;  // leaf: first entry in order_; inner: right child
-    std::uint32_t count = 0;  // leaf: number of triangles; inner: 0
-  };
-  void build(const MeshDistanceOptions& options);
   void compute_pseudo_normals();
   // Nearest-first BVH descent; best_d2 is the squared search radius on entry.
   bool query(const Vec3f& p, float& best_d2, Closest& best) const;
@@ -91,9 +86,8 @@ class MeshDistance {
     std::uint32_t face = 0;
     bool degenerate = false;
   };
-  std::vector<std::uint32_t> order_;  // triangle indices in leaf order
-  std::vector<LeafTriangle> tris_;    // #F, in leaf order
-  std::vector<Node> nodes_;           // node 0 is the root; left child = index + 1
+  TriangleBvh bvh_;
+  std::vector<LeafTriangle> tris_;  // #F, in the BVH's leaf order
   Vec3f lo_ = Vec3f::Zero(), hi_ = Vec3f::Zero();
   bool closed_ = false;
   LengthUnit unit_ = LengthUnit::kUnknown;
