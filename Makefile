@@ -5,7 +5,7 @@ BUILD_TYPE ?= Release
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
-.PHONY: all deps configure build demo test bench clean sanitize
+.PHONY: all deps configure build demo test bench clean sanitize sanitize-io
 
 all: build
 
@@ -35,6 +35,16 @@ bench: build
 # ASan + UBSan build of everything, tests run under it.
 sanitize:
 	LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp $(MAKE) test BUILD_DIR=build-asan BUILD_TYPE=RelWithDebInfo CMAKE_FLAGS=-DHAIRFAB_SANITIZE=ON
+
+# ASan + UBSan over the io tests only: every parser's truncation, bit-flip and
+# absurd-count tests, in a build short enough for every CI run. UBSan stops at
+# its first finding so that the run fails.
+SANITIZE_IO_DIR ?= build-asan-io
+sanitize-io: deps
+	cmake -S . -B $(SANITIZE_IO_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHAIRFAB_SANITIZE=ON -DHAIRFAB_BUILD_BENCH=OFF $(CMAKE_FLAGS)
+	cmake --build $(SANITIZE_IO_DIR) -j $(JOBS) --target io_test
+	LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
+	  $(SANITIZE_IO_DIR)/src/hairfab/io_test
 
 clean:
 	rm -rf $(BUILD_DIR) demo_out
