@@ -9,15 +9,19 @@ hairfab_add_layer(io PUBLIC_DEPS hairfab::core PRIVATE_DEPS PkgConfig::LIB3MF ${
                   TEST_DEPS ${OpenCV_LIBS})
 target_include_directories(hairfab_io SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 # Head models, the one point index (nanoflann, header-only: PUBLIC), the one
-# triangle BVH (MeshDistance), ray casting and the Embree device.
+# triangle BVH (TriangleBvh, under MeshDistance), ray casting and the Embree
+# device.
 hairfab_add_layer(spatial PUBLIC_DEPS hairfab::core nanoflann::nanoflann PRIVATE_DEPS embree)
 hairfab_add_layer(strands PUBLIC_DEPS hairfab::spatial TEST_DEPS hairfab::io)
 # Mesh processing: repair, remesh, union, wrap (CGAL), printability.
-hairfab_add_layer(geometry PUBLIC_DEPS hairfab::spatial PRIVATE_DEPS CGAL::CGAL)
+# The tests compare with CGAL directly (self-intersections, alpha shapes), so
+# they get CGAL's flags (-frounding-math) too.
+hairfab_add_layer(geometry PUBLIC_DEPS hairfab::spatial PRIVATE_DEPS CGAL::CGAL
+                  TEST_DEPS CGAL::CGAL)
 hairfab_add_layer(render PUBLIC_DEPS hairfab::strands PRIVATE_DEPS embree)
 hairfab_add_layer(printable PUBLIC_DEPS hairfab::geometry hairfab::strands
                   PRIVATE_DEPS CGAL::CGAL Open3D::Open3D OpenVDB::openvdb
-                  TEST_DEPS hairfab::io)
+                  TEST_DEPS hairfab::io CGAL::CGAL)
 
 # The layer order of docs/architecture.md holds: no file includes a layer
 # above its own (and the checker itself is shown to catch a violation).

@@ -12,7 +12,8 @@
 //      remove_degenerate_faces.
 //   3. Shells (connected components): drop open ones, tiny ones, or all
 //      but the largest.
-//   4. Self-intersections. Two closed, self-intersection-free shells that
+//   4. Self-intersections (geometry/self_intersections.h, the test
+//      check_printability runs). Two closed, self-intersection-free shells that
 //      cross each other (overlapping strand tubes, a bubble poking out) are
 //      merged by a boolean union (corefine_and_compute_union), which is
 //      exact where a local fix would only hide the overlap; whatever
@@ -39,7 +40,6 @@
 #include <CGAL/Polygon_mesh_processing/repair_degeneracies.h>
 #include <CGAL/Polygon_mesh_processing/repair_polygon_soup.h>
 #include <CGAL/Polygon_mesh_processing/repair_self_intersections.h>
-#include <CGAL/Polygon_mesh_processing/self_intersections.h>
 #include <CGAL/Polygon_mesh_processing/shape_predicates.h>
 #include <CGAL/boost/graph/helpers.h>
 #include <CGAL/boost/graph/selection.h>
@@ -53,6 +53,7 @@
 #include <vector>
 
 #include "hairfab/geometry/cgal_mesh.h"
+#include "hairfab/geometry/self_intersections.h"
 #include "hairfab/util/error.h"
 
 namespace hairfab {
@@ -66,11 +67,31 @@ using VertexIndex = CgalMesh::Vertex_index;
 
 using Polygon = std::vector<std::size_t>;
 
-// Self-intersecting face pairs of the mesh (a degenerate face f, if any is
-// left, is reported by CGAL as the pair (f, f)).
+// Self-intersecting face pairs of the mesh by the library's one definition
+// (geometry/self_intersections.h, the test check_printability runs), plus,
+// as CGAL's PMP::self_intersections reports them, the pair (f, f) for every
+// degenerate face f left: such a shell is no input for a boolean union.
 std::vector<std::pair<FaceIndex, FaceIndex>> intersecting_pairs(const CgalMesh& m) {
+  std::vector<Eigen::Vector3d> positions(m.number_of_vertices() + m.number_of_removed_vertices(),
+                                         Eigen::Vector3d::Zero());
+  for (VertexIndex v : m.vertices()) {
+    const CgalPoint& p = m.point(v);
+    positions[v.idx()] = Eigen::Vector3d(p.x(), p.y(), p.z());
+  }
+  std::vector<FaceIndex> index;
+  std::vector<Face> faces;
   std::vector<std::pair<FaceIndex, FaceIndex>> pairs;
-  PMP::self_intersections(m.faces(), m, std::back_inserter(pairs));
+  for (FaceIndex f : m.faces()) {
+    if (PMP::is_degenerate_triangle_face(f, m)) pairs.emplace_back(f, f);
+    Face t{};
+    int k = 0;
+    for (VertexIndex u : CGAL::vertices_around_face(m.halfedge(f), m))
+      if (k < 3) t[k++] = static_cast<std::uint32_t>(u.idx());
+    index.push_back(f);
+    faces.push_back(t);
+  }
+  for (const auto& [a, b] : self_intersections(positions, faces).pairs)
+    pairs.emplace_back(index[a], index[b]);
   return pairs;
 }
 

@@ -3,27 +3,10 @@
 // positive enclosed volume, free of self-intersections and of degenerate
 // faces; and the number of shells (edge-connected face components).
 //
-// Topology comes from MeshTopology. Self-intersections: a bounding-volume
-// hierarchy over the triangle bounds of the non-degenerate faces, queried in
-// parallel (one query per triangle, pairs i < j), then a closed
-// triangle-triangle test in double precision. Two triangles intersect iff a
-// point of the intersection lies on an edge of one of them, so the test
-// reduces to segment-triangle tests (edges of A against B, edges of B
-// against A), with a separate 2D branch for coplanar configurations. Plane
-// distances are compared against a tolerance of 1e-12 x the bounding-box
-// diagonal; within it a point counts as on the plane (touching counts as
-// intersecting: contact between shells is a print defect too).
-//
-// Pairs that share mesh vertices (rules):
-//   - one shared vertex v: they intersect iff the edge of A opposite v meets
-//     B or the edge of B opposite v meets A (the two triangles' traces on the
-//     common line both start at v; they overlap beyond v exactly then). This
-//     holds in the coplanar case as well.
-//   - a shared edge: they intersect only if coplanar and folded onto each
-//     other (both third vertices on the same side of the edge).
-//   - three shared vertices (duplicate or reversed face): intersecting.
-// Vertices are shared by index, not by position: an unwelded mesh whose
-// coincident vertices carry different indices reports those contacts.
+// Topology comes from MeshTopology. Self-intersections: the one definition
+// of the library, geometry/self_intersections.h (exact predicates, the
+// shared-vertex rules there, touching counts as intersecting: contact
+// between shells is a print defect too), the same test repair_mesh uses.
 // Degenerate faces are reported as such and left out of the intersection
 // test.
 #pragma once
