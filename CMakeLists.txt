@@ -14,6 +14,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(HAIRFAB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(HAIRFAB_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(HAIRFAB_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(HAIRFAB_BUILD_PYTHON "Build the hairfab Python module (pybind11, numpy)" ON)
 
 # Where the real hair files live (tests that need them skip when it is absent).
 set(HAIRFAB_SHARED_DATA "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data/hair" CACHE PATH
@@ -29,6 +30,9 @@ endif()
 
 add_subdirectory(src/hairfab)
 add_subdirectory(src/cli)
+if(HAIRFAB_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 if(HAIRFAB_BUILD_BENCH)
   add_subdirectory(bench)
 endif()

@@ -25,6 +25,20 @@ find_package(OpenVDB REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIB3MF REQUIRED IMPORTED_TARGET lib3MF)
 
+# The `hairfab` Python module (python/): pybind11 in its FindPython mode, on
+# Debian's interpreter, whose numpy, pytest and matplotlib the tests and
+# examples use (a `python3` earlier on PATH, such as a pyenv shim, may lack
+# them). numpy is needed at run time only (pybind11/numpy.h calls its C API
+# through the interpreter), so it is checked by the tests, not here.
+if(HAIRFAB_BUILD_PYTHON)
+  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python interpreter of the hairfab module")
+  endif()
+  find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 2.6 REQUIRED CONFIG)
+endif()
+
 if(HAIRFAB_BUILD_TESTS)
   find_package(GTest REQUIRED)
 endif()

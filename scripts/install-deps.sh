@@ -17,6 +17,8 @@ packages=(
   admesh prusa-slicer colmap
   # the capture test compares COLMAP's re-export with ours in a few lines of Python
   python3
+  # the hairfab Python module (python/), its pytest suite and its example
+  python3-dev pybind11-dev python3-pybind11 python3-numpy python3-pytest python3-matplotlib
 )
 
 missing=()

@@ -60,6 +60,22 @@ struct AutofixReport {
            short_strands_dropped || reversed_strands || attribute_values_fixed ||
            attribute_arrays_dropped;
   }
+
+  // JSON (util/json.h) for the Python module's autofix() report.
+  template <class Self, class V>
+  static void fields(Self& s, V& v) {
+    v("num_strands_in", s.num_strands_in);
+    v("num_strands_out", s.num_strands_out);
+    v("non_finite_points", s.non_finite_points);
+    v("duplicate_points", s.duplicate_points);
+    v("empty_strands_dropped", s.empty_strands_dropped);
+    v("short_strands_dropped", s.short_strands_dropped);
+    v("reversed_strands", s.reversed_strands);
+    v("attribute_values_fixed", s.attribute_values_fixed);
+    v("attribute_arrays_dropped", s.attribute_arrays_dropped);
+    const bool changed = s.changed();
+    v("changed", changed);
+  }
 };
 
 // Throws InvalidData when the offsets themselves are inconsistent (they

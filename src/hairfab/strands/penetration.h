@@ -36,6 +36,18 @@ struct PenetrationReport {
   std::vector<std::uint32_t> affected_strands;  // ascending
   float max_depth = 0;                          // deepest point below the surface, >= 0
   std::size_t num_points_moved = 0;             // push_out_penetrations only
+
+  // JSON (util/json.h) for the Python module's penetration() report.
+  template <class Self, class V>
+  static void fields(Self& s, V& v) {
+    v("num_points_tested", s.num_points_tested);
+    v("num_points_inside", s.num_points_inside);
+    v("num_points_within_margin", s.num_points_within_margin);
+    v("num_strands_affected", s.num_strands_affected);
+    v("affected_strands", s.affected_strands);
+    v("max_depth", s.max_depth);
+    v("num_points_moved", s.num_points_moved);
+  }
 };
 
 // Throws InvalidData when strands and head have different known units.

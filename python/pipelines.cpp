@@ -1,0 +1,75 @@
+// The printable pipeline (printable/make_printable.h), the printability
+// check (geometry/printability.h) and the fidelity metrics
+// (printable/metrics.h). Reports come back as dicts through hairfab::to_json,
+// with the same keys as the CLI's --report / --json.
+#include <pybind11/stl.h>
+
+#include "bindings.h"
+#include "hairfab/geometry/printability.h"
+#include "hairfab/printable/make_printable.h"
+#include "hairfab/printable/metrics.h"
+
+namespace hairfab::python {
+
+void bind_pipelines(py::module_& m) {
+  register_options("printable", {option_group<PrintableOptions>()});
+  m.def(
+      "printable",
+      [](const Strands& strands, const TriMesh* head, py::kwargs kwargs) {
+        PrintableOptions options;
+        apply_options(options, group_json(split_kwargs(kwargs), ""), "");
+        PrintableReport report;
+        TriMesh mesh;
+        std::optional<std::string> not_printable;
+        {
+          py::gil_scoped_release release;
+          try {
+            mesh = make_printable(strands, head, options, &report);
+          } catch (const NotPrintableError& e) {
+            not_printable = e.what();  // raised below, with the report, once the GIL is back
+          }
+        }
+        if (not_printable) raise_not_printable(*not_printable, report_dict(report));
+        return py::make_tuple(std::move(mesh), report_dict(report));
+      },
+      py::arg("strands"), py::arg("head") = py::none(),
+      "Strands (+ head mesh in the same frame) -> (closed 2-manifold printable TriMesh with a direction "
+      "field, report dict) (Chen et al.; printable/make_printable.h). Options: hairfab.options('printable'). "
+      "Raises NotPrintableError (with .report) when the output fails the check even after repair.");
+
+  register_options("check", {option_group<PrintabilityOptions>()});
+  m.def(
+      "check",
+      [](const TriMesh& mesh, py::kwargs kwargs) {
+        PrintabilityOptions options;
+        apply_options(options, group_json(split_kwargs(kwargs), ""), "");
+        PrintabilityReport report;
+        {
+          py::gil_scoped_release release;
+          report = check_printability(mesh, options);
+        }
+        return report_dict(report);
+      },
+      py::arg("mesh"),
+      "The checks of a print service (closed, manifold, oriented, no self-intersections, wall thickness at "
+      "print size) as a dict with 'printable' (geometry/printability.h).");
+
+  register_options("compare", {option_group<FidelityOptions>()});
+  m.def(
+      "compare",
+      [](const TriMesh& mesh, const Strands& strands, py::kwargs kwargs) {
+        FidelityOptions options;
+        apply_options(options, group_json(split_kwargs(kwargs), ""), "");
+        FidelityMetrics metrics;
+        {
+          py::gil_scoped_release release;
+          metrics = measure_fidelity(mesh, strands, options);
+        }
+        return report_dict(metrics);
+      },
+      py::arg("mesh"), py::arg("strands"),
+      "Fidelity of a mesh to strands in the same frame: strand-surface distances (Chen et al. sec. 5), "
+      "reverse distances, Hausdorff, direction agreement (printable/metrics.h).");
+}
+
+}  // namespace hairfab::python
