@@ -18,6 +18,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <tuple>
 
 #include "command.h"
 #include "hair_flags.h"
@@ -26,19 +27,40 @@
 #include "hairfab/render/capture_rig.h"
 #include "hairfab/render/synthetic_capture.h"
 #include "hairfab/util/timer.h"
+#include "option_flags.h"
 
 namespace hairfab::cli {
+namespace {
+
+// What `hairfab capture` sets from declared fields: the photographs (the
+// hair render: model, integrator, lights, samples, exposure, seed; whether
+// to take them), the fibres (radius, curve) and the rig (field of view,
+// margin, elevations...). --set takes their dotted paths
+// (rig.ring_high_elevation_deg=60, capture.render.chiang.beta_m=0.2).
+struct CaptureSettings {
+  SyntheticCaptureOptions capture;
+  HairSceneOptions scene;
+  CaptureRigOptions rig;
+
+  template <class Self, class V>
+  static void fields(Self& s, V& v) {
+    v("capture", s.capture);
+    v("scene", s.scene);
+    v("rig", s.rig);
+  }
+};
+
+}  // namespace
 
 Command make_capture_command() {
   struct Opts {
     StrandInput input;
-    std::string head, output, rig = "ring8", res = "1296x864";
+    std::string head, output, rig = "ring8", res;
+    CaptureSettings settings;
     HairLookFlags look;
-    int spp = 4;
-    double jitter = 0.0, fov = 30.0;
-    bool no_images = false;
   };
   auto o = std::make_shared<Opts>();
+  o->res = std::to_string(o->settings.rig.width) + "x" + std::to_string(o->settings.rig.height);
   return {"capture",
           "Synthetic multi-view capture: photographs, masks, depth, normals, orientation maps "
           "and COLMAP cameras of a hairstyle",
@@ -51,59 +73,48 @@ Command make_capture_command() {
                            "tpose32 (Luo et al. 2012: 8 T groups of 4, 10 deg apart), dome40 "
                            "(40 views on a hemisphere)")
                 ->capture_default_str();
+            // rig.width and rig.height in one flag.
             app.add_option("--res", o->res, "Resolution WIDTHxHEIGHT")->capture_default_str();
-            app.add_option("--fov", o->fov, "Vertical field of view in degrees")
-                ->capture_default_str();
-            app.add_option("--spp", o->spp, "Samples per pixel of the photographs")
-                ->capture_default_str();
-            app.add_option("--jitter", o->jitter,
-                           "Camera noise bound in degrees: each camera moves on its sphere and "
-                           "turns by at most this much (seeded)")
-                ->capture_default_str();
+            // --fov, --spp, --model, --integrator, --bounces, --exposure,
+            // --flash-elevation, --seed, --curve, --radius, --no-images.
+            bind_option_flags(app, o->settings);
+            bind_set_flag(app, o->settings, "capture");
+            // rig.position_jitter_deg and rig.rotation_jitter_deg in one flag.
+            app.add_option_function<std::string>(
+                "--jitter",
+                [o](const std::string& text) {
+                  detail::set_from_flag("--jitter", [&] {
+                    set_field(o->settings.rig, "position_jitter_deg", text, "rig");
+                    set_field(o->settings.rig, "rotation_jitter_deg", text, "rig");
+                  });
+                },
+                "Camera noise bound in degrees: each camera moves on its sphere and turns by at "
+                "most "
+                "this much (seeded; default 0)");
             o->look.add(app);
-            app.add_flag("--no-images", o->no_images,
-                         "Ground truth and cameras only, no photographs (fast)");
-            return [o] {
+            return [o, &app] {
               const auto rig = parse_capture_rig(o->rig);
               if (!rig)
-                throw UsageError("--rig: expected ring8, tpose32 or dome40, got '" + o->rig + "'");
-              const auto [width, height] = parse_resolution(o->res);
-              if (o->spp < 1 || o->spp > 65536)
-                throw UsageError("--spp: must be in [1, 65536], got " + std::to_string(o->spp));
-              if (!(o->jitter >= 0 && o->jitter <= 20))
-                throw UsageError("--jitter: must be in [0, 20] degrees");
-              if (!(o->fov > 0 && o->fov < 170))
-                throw UsageError("--fov: must be in (0, 170) degrees");
+                throw UsageError("--rig: expected " + enum_choices<CaptureRig>() + ", got '" +
+                                 o->rig + "'");
+              CaptureSettings& st = o->settings;
+              if (app.count("--res") > 0)
+                std::tie(st.rig.width, st.rig.height) = parse_resolution(o->res);
+              o->look.apply(st.capture.render);
+              st.rig.seed = st.capture.render.seed;
+              st.rig.validate();
+              st.capture.validate();
 
-              SyntheticCaptureOptions so;
-              so.render_images = !o->no_images;
-              so.render.samples_per_pixel = o->spp;
-              o->look.apply(so.render);
-              CaptureRigOptions ro;
-              ro.width = width;
-              ro.height = height;
-              ro.vertical_fov_deg = o->fov;
-              ro.position_jitter_deg = o->jitter;
-              ro.rotation_jitter_deg = o->jitter;
-              ro.seed = o->look.seed;
-              try {
-                ro.validate();
-                so.validate();
-              } catch (const InvalidArgument& e) {
-                throw UsageError(std::string("capture: ") + e.what());
-              }
-
-              const Strands strands = o->look.prepare(o->input.read());
+              const Strands strands = o->look.prepare(o->input.read(), st.capture.render.seed);
               if (strands.empty())
                 throw InvalidData("capture: " + o->input.path + " has no strands");
               std::optional<TriMesh> head;
               if (!o->head.empty()) head = io::read_mesh(o->head);
-              const HairSceneOptions hs = o->look.scene_options(strands);
-              const HairScene scene(strands, head ? &*head : nullptr, hs);
+              const HairScene scene(strands, head ? &*head : nullptr, st.scene);
               // Frame the hair and the head together.
               const auto [lo, hi] = scene.bounds();
               const Scene cameras =
-                  make_capture_rig(*rig, lo.cast<double>(), hi.cast<double>(), ro);
+                  make_capture_rig(*rig, lo.cast<double>(), hi.cast<double>(), st.rig);
 
               const std::filesystem::path dir = o->output;
               for (const char* sub : {"images", "masks", "depth", "normals", "orientation"})
@@ -114,7 +125,7 @@ Command make_capture_command() {
 
               Timer timer;
               render_synthetic_capture(
-                  scene, cameras, so, [&](std::size_t i, const SyntheticView& view) {
+                  scene, cameras, st.capture, [&](std::size_t i, const SyntheticView& view) {
                     const std::string png = capture_view_name(i, ".png");
                     const std::string exr = capture_view_name(i, ".exr");
                     if (!view.color.empty()) write_linear_image(view.color, dir / "images" / png);
@@ -124,8 +135,10 @@ Command make_capture_command() {
                     io::write_image(view.orientation, dir / "orientation" / exr);
                   });
               say("wrote " + o->output + ": " + std::to_string(cameras.views.size()) + " views (" +
-                  std::string(capture_rig_name(*rig)) + ", " + std::to_string(width) + "x" +
-                  std::to_string(height) + ", " + std::to_string(so.render.samples_per_pixel) +
+                  std::string(capture_rig_name(*rig)) + ", " + std::to_string(st.rig.width) + "x" +
+                  std::to_string(st.rig.height) + ", " +
+                  std::to_string(
+                      st.capture.render.samples_per_pixel_for(st.capture.render.integrator)) +
                   " spp) of " + std::to_string(strands.num_strands()) + " strands in " +
                   std::to_string(timer.seconds()) + " s");
               return 0;

@@ -11,6 +11,7 @@
 #include "hairfab/core/image.h"
 #include "hairfab/render/melanin.h"
 #include "hairfab/strands/geometric_noise.h"
+#include "option_flags.h"
 
 namespace hairfab::cli {
 
@@ -53,9 +54,6 @@ std::vector<float> parse_floats(const std::string& text, std::size_t count,
 }
 
 void HairLookFlags::add(CLI::App& app) {
-  app.add_option("--model", model, "Fibre scattering model: marschner or chiang")
-      ->check(CLI::IsMember({"marschner", "chiang"}))
-      ->capture_default_str();
   app.add_option("--melanin", melanin,
                  "Hair colour as eumelanin,pheomelanin concentrations (Bonneel et al.'s "
                  "absorption for marschner, Chiang et al.'s for chiang)");
@@ -63,45 +61,36 @@ void HairLookFlags::add(CLI::App& app) {
                  "Hair colour #rrggbb (absorption from Chiang et al.'s fit); for meshes, the "
                  "colour of faces without vertex colours");
   app.add_option("--lobes", lobes, "Marschner lobe widths aR,aTT,aTRT in degrees");
-  app.add_option("--noise", noise,
-                 "Geometric noise amplitude N_g (Bonneel et al. eq. 1; their datasets use "
-                 "0.3-1), 0 = none")
-      ->capture_default_str();
-  app.add_option("--radius", radius,
-                 "Fibre radius in the strands' unit (default: Bonneel et al.'s 120 um)");
-  app.add_option("--curve", curve,
-                 "Fibre primitive: round (linear tubes), flat (ribbons facing the ray) or "
-                 "smooth (round Catmull-Rom spline)")
-      ->check(CLI::IsMember({"round", "flat", "smooth"}))
-      ->capture_default_str();
-  app.add_option("--flash-elevation", flash_elevation,
-                 "Flash angle above the lens seen from the subject, degrees (negative: below)")
-      ->capture_default_str();
+  // GeometricNoiseOptions' amplitude, checked by its declaration; unlike the
+  // library (which adds noise when asked, N_g = 0.65), none unless given.
+  app.add_option_function<std::string>(
+      "--noise",
+      [this](const std::string& text) {
+        detail::set_from_flag("--noise", [&] {
+          GeometricNoiseOptions n;
+          set_field(n, "amplitude", text, "noise");
+          noise = n.amplitude;
+        });
+      },
+      "Geometric noise amplitude N_g (Bonneel et al. eq. 1; their datasets use 0.3-1), 0 = none "
+      "(default)");
   app.add_option("--sun", sun, "Add a directional light from direction x,y,z (towards the light)");
   app.add_option("--environment", environment, "Constant environment light #rrggbb");
-  app.add_option("--exposure", exposure, "Scale of the linear radiance (Bonneel et al.'s s), > 0")
-      ->capture_default_str();
-  app.add_option("--seed", seed, "Seed of the noise, the sampler (and capture's jitter)")
-      ->capture_default_str();
 }
 
-std::vector<std::string> HairLookFlags::given() const {
+std::vector<std::string> HairLookFlags::given(const CLI::App& app) const {
   std::vector<std::string> out;
-  for (const auto& [flag, set] :
-       {std::pair{"--melanin", !melanin.empty()}, {"--lobes", !lobes.empty()},
-        {"--radius", radius != 0.0}, {"--noise", noise != 0.0}, {"--sun", !sun.empty()},
-        {"--environment", !environment.empty()}})
+  for (const auto& [flag, set] : {std::pair{"--melanin", !melanin.empty()},
+                                  {"--lobes", !lobes.empty()},
+                                  {"--radius", app.count("--radius") > 0},
+                                  {"--noise", noise != 0.f},
+                                  {"--sun", !sun.empty()},
+                                  {"--environment", !environment.empty()}})
     if (set) out.push_back(flag);
   return out;
 }
 
 void HairLookFlags::apply(HairRenderOptions& o) const {
-  o.model = model == "chiang" ? HairScatteringModel::kChiang : HairScatteringModel::kMarschner;
-  if (!(exposure > 0) || !std::isfinite(exposure))
-    throw UsageError("--exposure: must be finite and > 0");
-  o.exposure = float(exposure);
-  o.flash_elevation_deg = float(flash_elevation);
-  o.seed = unsigned(seed);
   if (!melanin.empty() && !color.empty())
     throw UsageError("--melanin and --color exclude each other");
   if (!melanin.empty()) {
@@ -131,9 +120,6 @@ void HairLookFlags::apply(HairRenderOptions& o) const {
     o.sun_direction = d.cast<float>();
   }
   if (!environment.empty()) o.environment = parse_color(environment, "--environment");
-  if (!(noise >= 0) || !std::isfinite(noise)) throw UsageError("--noise: must be finite and >= 0");
-  if (!(radius >= 0) || !std::isfinite(radius))
-    throw UsageError("--radius: must be finite and > 0");
   try {
     o.validate();
   } catch (const InvalidArgument& e) {
@@ -141,21 +127,12 @@ void HairLookFlags::apply(HairRenderOptions& o) const {
   }
 }
 
-Strands HairLookFlags::prepare(Strands strands) const {
+Strands HairLookFlags::prepare(Strands strands, std::uint64_t seed) const {
   if (!(noise > 0)) return strands;
   GeometricNoiseOptions no;
-  no.amplitude = float(noise);
+  no.amplitude = noise;
   no.seed = seed;
   return add_geometric_noise(strands, no);
-}
-
-HairSceneOptions HairLookFlags::scene_options(const Strands& strands) const {
-  HairSceneOptions so;
-  so.radius = radius > 0 ? float(radius) : bonneel_fibre_radius(strands);
-  so.curve_type = curve == "flat"     ? HairCurveType::kFlatLinear
-                  : curve == "smooth" ? HairCurveType::kRoundCatmullRom
-                                      : HairCurveType::kRoundLinear;
-  return so;
 }
 
 }  // namespace hairfab::cli

@@ -24,20 +24,29 @@ Eigen::Vector3f parse_color(const std::string& text, const std::string& flag);
 std::vector<float> parse_floats(const std::string& text, std::size_t count,
                                 const std::string& flag);
 
+// The look flags that are not one declared field each: hair colour as
+// melanin concentrations or #rrggbb (both fibre models' sigma_a), the three
+// Marschner lobe widths, geometric noise (Bonneel et al. eq. 1; none unless
+// given), a sun direction and an environment colour. The declared look and
+// light options (--model, --integrator, --spp, --bounces, --exposure,
+// --flash-elevation, --seed of HairRenderOptions; --radius, --curve of
+// HairSceneOptions) are bound from their declarations by the command, with
+// bind_option_flags on a settings struct holding both (render and capture
+// alike).
 struct HairLookFlags {
-  std::string model = "marschner", melanin, color, lobes, curve = "round", sun, environment;
-  double radius = 0.0, noise = 0.0, flash_elevation = 15.0, exposure = 1.0;
-  std::uint64_t seed = 1;
+  std::string melanin, color, lobes, sun, environment;
+  float noise = 0;  // N_g of GeometricNoiseOptions; 0: none
 
   void add(CLI::App& app);
-  // Names of the flags given (for commands that reject them, e.g. on meshes).
-  std::vector<std::string> given() const;
-  // The material and lights into `options` (flags checked: UsageError).
+  // Names of the strand-only flags given (for commands that reject them, e.g.
+  // on meshes): these and the declared --radius.
+  std::vector<std::string> given(const CLI::App& app) const;
+  // The colour, lobes and lights into `options`, then options.validate()
+  // (flags checked: UsageError naming the flag or the option's path).
   void apply(HairRenderOptions& options) const;
-  // The strands as rendered: with the geometric noise when --noise > 0.
-  Strands prepare(Strands strands) const;
-  // Fibre radius (default Bonneel's) and primitive.
-  HairSceneOptions scene_options(const Strands& strands) const;
+  // The strands as rendered: with the geometric noise (seeded by `seed`) when
+  // --noise > 0.
+  Strands prepare(Strands strands, std::uint64_t seed) const;
 };
 
 }  // namespace hairfab::cli

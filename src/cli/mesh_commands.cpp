@@ -1,10 +1,12 @@
-// Commands that meet a mesh: penetration against a head, tubify.
+// Commands that meet a mesh: penetration against a head, tubify. Their
+// option flags come from the library's declarations (option_flags.h).
 #include <cstdio>
 
 #include "command.h"
 #include "hairfab/spatial/mesh_distance.h"
 #include "hairfab/strands/penetration.h"
 #include "hairfab/strands/tubify.h"
+#include "option_flags.h"
 
 namespace hairfab::cli {
 
@@ -14,22 +16,19 @@ Command make_penetration_command() {
     StrandOutput out;
     std::string head;
     PenetrationOptions pen;
-    bool fix = false, include_roots = false;
+    bool fix = false;
   };
   auto o = std::make_shared<Opts>();
   return {"penetration", "Report strand points inside a head mesh; optionally push them out",
           [o](CLI::App& app) {
             o->in.add(app);
             app.add_option("--head", o->head, "Closed head mesh (ply|obj|stl|3mf)")->required();
-            app.add_option("--margin", o->pen.margin,
-                           "Clearance in mesh units: closer points count and are pushed to it")
-                ->capture_default_str();
-            app.add_flag("--include-roots", o->include_roots, "Test the first point of strands too");
+            bind_option_flags(app, o->pen);  // --margin, --include-roots
+            bind_set_flag(app, o->pen, "penetration");
             app.add_flag("--fix", o->fix, "Push penetrating points out (needs -o)");
             o->out.add(app, false);
             return [o] {
               if (o->fix && o->out.path.empty()) throw UsageError("--fix needs -o OUTPUT");
-              o->pen.skip_root = !o->include_roots;
               TriMesh head_mesh = io::read_mesh(o->head);
               MeshDistance head(head_mesh);
               if (!head.is_closed())
@@ -65,19 +64,16 @@ Command make_tubify_command() {
             app.add_option("-o,--output", o->out, "Output mesh (ply|obj|stl|3mf)")->required();
             app.add_option("--to", o->to, "Output mesh format, overriding the extension");
             app.add_flag("--ascii", o->ascii, "Write PLY/STL as ascii");
-            app.add_option("--sides", o->tube.sides, "Vertices per ring, in [3, 256]")
-                ->capture_default_str();
-            app.add_option("--radius", o->tube.radius,
-                           "Tube radius in the file's unit (0: half the strand thickness)")
-                ->capture_default_str();
-            app.add_option("--min-radius", o->tube.min_radius,
-                           "Lower bound on every radius, in the file's unit")
-                ->capture_default_str();
+            bind_option_flags(app, o->tube);  // --sides, --radius, --min-radius
+            bind_set_flag(app, o->tube, "tubify");
             return [o] {
-              Strands s = o->in.read();
-              if (o->tube.radius == 0 && s.thickness.empty() && o->tube.min_radius == 0)
-                throw UsageError("tubify: the strands carry no thickness; give --radius");
-              TriMesh m = tubify(s, o->tube);
+              const Strands s = o->in.read();
+              if (!o->tube.radius && s.thickness.size() != s.num_points())
+                say("tubify: the strands carry no thickness; tube radius " +
+                    hairfab::detail::format_number(tubify_auto_radius(s)) + " (" +
+                    hairfab::detail::format_number(100 * kTubifyAutoRadiusFraction) +
+                    "% of their bounding-box diagonal; --radius sets it)");
+              const TriMesh m = tubify(s, o->tube);
               io::write_mesh(m, o->out, mesh_format_flag(o->to, "--to"), {.ascii = o->ascii});
               say("wrote " + o->out + " (" + std::to_string(m.num_vertices()) + " vertices, " +
                   std::to_string(m.num_faces()) + " faces)");

@@ -16,15 +16,35 @@
 #include "hairfab/render/framing.h"
 #include "hairfab/render/hair_renderer.h"
 #include "hairfab/render/mesh_renderer.h"
+#include "option_flags.h"
 
 namespace hairfab::cli {
 namespace {
 
+// What `hairfab render` sets from declared fields: the hair render (model,
+// integrator, lights, samples, exposure, seed), the fibres (radius, curve),
+// the framing (field of view) and the mesh preview (shadows, shading).
+// --set takes their dotted paths (render.marschner.eta=1.6).
+struct RenderSettings {
+  HairRenderOptions render;
+  HairSceneOptions scene;
+  FramingOptions framing;
+  MeshRenderOptions mesh_render;
+
+  template <class Self, class V>
+  static void fields(Self& s, V& v) {
+    v("render", s.render);
+    v("scene", s.scene);
+    v("framing", s.framing);
+    v("mesh_render", s.mesh_render);
+  }
+};
+
 // The camera of a render: a view of a COLMAP scene, an explicit one, or one
-// framing [lo, hi] from a named side.
+// framing [lo, hi] from a named side (FramingOptions, whose --fov is bound
+// from its declaration).
 struct CameraFlags {
   std::string res = "640x480", view = "front", camera, target, scene;
-  double fov = 30.0;
 
   void add(CLI::App& app) {
     app.add_option("--res", res, "Resolution WIDTHxHEIGHT")->capture_default_str();
@@ -34,7 +54,6 @@ struct CameraFlags {
         ->capture_default_str();
     app.add_option("--camera", camera, "Camera position x,y,z (looks at --target)");
     app.add_option("--target", target, "Point the --camera looks at (default: the centre)");
-    app.add_option("--fov", fov, "Vertical field of view in degrees")->capture_default_str();
     app.add_option("--scene", scene,
                    "COLMAP text folder (cameras.txt, images.txt): render view --view N with its "
                    "camera");
@@ -43,7 +62,6 @@ struct CameraFlags {
   // Checks what can be checked before the input is read.
   void check() const {
     parse_resolution(res);
-    if (!(fov > 0 && fov < 170)) throw UsageError("--fov: must be in (0, 170) degrees");
     if (!scene.empty() && !camera.empty()) throw UsageError("--scene and --camera exclude each other");
     if (scene.empty() && camera.empty() && !view_direction(view))
       throw UsageError("--view: expected front, back, left, right or top, got '" + view + "'");
@@ -58,7 +76,8 @@ struct CameraFlags {
     return v;
   }
 
-  Camera make(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) const {
+  Camera make(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
+              const FramingOptions& framing) const {
     const auto [w, h] = parse_resolution(res);
     if (!scene.empty()) {
       const Scene sc = io::read_colmap_text(scene);
@@ -73,11 +92,9 @@ struct CameraFlags {
       const Eigen::Vector3d at = target.empty() ? Eigen::Vector3d(0.5 * (lo + hi))
                                                 : parse_vec3(target, "--target");
       if (!((eye - at).norm() > 0)) throw UsageError("--camera equals --target");
-      return Camera::look_at(eye, at, Eigen::Vector3d::UnitY(), fov, w, h);
+      return Camera::look_at(eye, at, framing.up, framing.vertical_fov_deg, w, h);
     }
-    FramingOptions fo;
-    fo.vertical_fov_deg = fov;
-    return frame_box(lo, hi, *view_direction(view), w, h, fo);
+    return frame_box(lo, hi, *view_direction(view), w, h, framing);
   }
 };
 
@@ -85,11 +102,10 @@ struct CameraFlags {
 
 Command make_render_command() {
   struct Opts {
-    std::string input, from, output, mask, background, head, integrator = "dual";
+    std::string input, from, output, mask, background, head;
+    RenderSettings settings;
     CameraFlags camera;
     HairLookFlags look;
-    int spp = -1, bounces = 24;  // spp -1: the default of the input kind
-    bool no_shadows = false, flat = false;
   };
   auto o = std::make_shared<Opts>();
   return {"render",
@@ -101,32 +117,20 @@ Command make_render_command() {
                            "Image: .png (sRGB, 8 bit) or .exr (linear float)")
                 ->required();
             o->camera.add(app);
-            app.add_option("--spp", o->spp,
-                           "Samples per pixel (default: strands 4 dual, 16 path; meshes 4)");
+            // --model, --integrator, --flash-elevation, --spp, --bounces,
+            // --exposure, --seed, --curve, --radius, --fov, --no-shadows, --flat.
+            bind_option_flags(app, o->settings);
+            bind_set_flag(app, o->settings, "render");
             app.add_option("--background", o->background,
                            "Background colour #rrggbb (default: blue for strands, as Bonneel et "
                            "al.'s dataset; white for meshes)");
             app.add_option("--mask", o->mask,
                            "Also write the coverage as a gray image (strands: the hair mask)");
-            // Strands.
             app.add_option("--head", o->head, "Strands: a head mesh to render with the hair");
-            app.add_option("--integrator", o->integrator,
-                           "Strands: dual (Zinke et al. 2008 dual scattering, fast) or path "
-                           "(unbiased path tracing, the reference)")
-                ->check(CLI::IsMember({"dual", "path"}))
-                ->capture_default_str();
-            app.add_option("--bounces", o->bounces, "Strands, path: scattering events per path")
-                ->capture_default_str();
             o->look.add(app);
-            // Meshes.
-            app.add_flag("--no-shadows", o->no_shadows, "Mesh: the key light casts no shadows");
-            app.add_flag("--flat", o->flat, "Mesh: flat shading (face normals)");
-            return [o] {
+            return [o, &app] {
               o->camera.check();
-              if (o->spp != -1 && (o->spp < 1 || o->spp > 65536))
-                throw UsageError("--spp: must be in [1, 65536], got " + std::to_string(o->spp));
-              if (!(o->look.exposure > 0) || !std::isfinite(o->look.exposure))
-                throw UsageError("--exposure: must be finite and > 0");
+              RenderSettings& st = o->settings;
               std::optional<Eigen::Vector3f> background;
               if (!o->background.empty()) background = parse_color(o->background, "--background");
               // PLY and OBJ hold either: their content decides.
@@ -138,24 +142,26 @@ Command make_render_command() {
 
               if (mesh_input) {
                 if (!o->head.empty()) throw UsageError("--head applies to strands, not meshes");
-                for (const std::string& flag : o->look.given())
+                for (const std::string& flag : o->look.given(app))
                   throw UsageError(flag + " applies to strands, not meshes");
-                MeshRenderOptions ro;
-                ro.samples_per_pixel = o->spp > 0 ? o->spp : 4;
-                if (ro.samples_per_pixel > 1024)
-                  throw UsageError("--spp: at most 1024 for meshes");
+                MeshRenderOptions& ro = st.mesh_render;
+                // --spp is the hair render's field; a mesh takes it when given.
+                if (st.render.samples_per_pixel) {
+                  if (*st.render.samples_per_pixel > 1024)
+                    throw UsageError("--spp: at most 1024 for meshes");
+                  ro.samples_per_pixel = *st.render.samples_per_pixel;
+                }
                 if (background) ro.background = *background;
                 if (!o->look.color.empty()) ro.base_color = parse_color(o->look.color, "--color");
-                ro.shadows = !o->no_shadows;
-                ro.smooth = !o->flat;
                 const TriMesh mesh = io::read_mesh(o->input, mesh_format_flag(o->from, "--from"));
                 const auto [lo, hi] = mesh.bounds();
-                const Camera camera = o->camera.make(lo.cast<double>(), hi.cast<double>());
+                const Camera camera =
+                    o->camera.make(lo.cast<double>(), hi.cast<double>(), st.framing);
                 const Image image = render_mesh(mesh, camera, ro);
                 Image alpha(image.width, image.height, 1);
                 for (int y = 0; y < image.height; ++y)
                   for (int x = 0; x < image.width; ++x) alpha.at(x, y) = image.at(x, y, 3);
-                write_linear_image(image, o->output, float(o->look.exposure));
+                write_linear_image(image, o->output, st.render.exposure);
                 if (!o->mask.empty()) io::write_image(alpha, o->mask);
                 say("wrote " + o->output + " (" + std::to_string(image.width) + "x" +
                     std::to_string(image.height) + ", " + std::to_string(mesh.num_faces()) +
@@ -163,26 +169,24 @@ Command make_render_command() {
                 return 0;
               }
 
-              HairRenderOptions ho;
-              ho.samples_per_pixel = o->spp > 0 ? o->spp : (o->integrator == "path" ? 16 : 4);
-              ho.max_bounces = o->bounces;
+              HairRenderOptions& ho = st.render;
               if (background) ho.background = *background;
               o->look.apply(ho);
-              const Strands strands = o->look.prepare(StrandInput{o->input, o->from}.read());
+              const Strands strands =
+                  o->look.prepare(StrandInput{o->input, o->from}.read(), ho.seed);
               std::optional<TriMesh> head;
               if (!o->head.empty()) head = io::read_mesh(o->head);
-              const HairSceneOptions so = o->look.scene_options(strands);
-              const HairScene scene(strands, head ? &*head : nullptr, so);
+              const HairScene scene(strands, head ? &*head : nullptr, st.scene);
               const auto [lo, hi] = scene.bounds();
-              const Camera camera = o->camera.make(lo.cast<double>(), hi.cast<double>());
-              const HairImage image = o->integrator == "path"
-                                          ? render_hair_path(scene, camera, ho)
-                                          : render_hair_dual(scene, camera, ho);
+              const Camera camera =
+                  o->camera.make(lo.cast<double>(), hi.cast<double>(), st.framing);
+              const HairImage image = render_hair(scene, camera, ho);
               write_linear_image(image.color, o->output);  // exposure is in the render
               if (!o->mask.empty()) io::write_image(image.hair_alpha, o->mask);
               say("wrote " + o->output + " (" + std::to_string(camera.width) + "x" +
                   std::to_string(camera.height) + ", " + std::to_string(scene.num_segments()) +
-                  " fibre segments, " + std::to_string(ho.samples_per_pixel) + " spp)");
+                  " fibre segments, " + std::to_string(ho.samples_per_pixel_for(ho.integrator)) +
+                  " spp)");
               return 0;
             };
           }};

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "hairfab/core/units.h"
+#include "hairfab/util/fields.h"
 
 namespace hairfab {
 
@@ -23,8 +24,15 @@ using Vec3f = Eigen::Vector3f;
 using Vec2f = Eigen::Vector2f;
 
 struct StrandsValidateOptions {
-  bool allow_empty_strands = false;  // strands with zero points
-  bool allow_single_point = true;    // strands with one point (no segment)
+  bool allow_empty_strands = false;
+  bool allow_single_point = true;
+
+  template <class Self, class V>
+  static void fields(Self& s, V& v) {
+    v("allow_empty_strands", s.allow_empty_strands, {.help = "accept strands with zero points"});
+    v("allow_single_point", s.allow_single_point,
+      {.help = "accept strands with one point (no segment)"});
+  }
 };
 
 class Strands {

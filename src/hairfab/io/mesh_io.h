@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "hairfab/core/trimesh.h"
+#include "hairfab/util/fields.h"
 
 namespace hairfab::io {
 
@@ -16,6 +17,11 @@ enum class MeshFormat { kPly, kObj, kStl, k3mf };
 
 struct MeshWriteOptions {
   bool ascii = false;  // PLY/STL: ascii instead of binary
+
+  template <class Self, class V>
+  static void fields(Self& s, V& v) {
+    v("ascii", s.ascii, {.help = "PLY/STL: ascii instead of binary"});
+  }
 };
 
 std::string_view mesh_format_name(MeshFormat format);  // ply, obj, stl, 3mf

@@ -15,6 +15,7 @@
 
 #include "hairfab/core/strands.h"
 #include "hairfab/io/tfx_ascii.h"
+#include "hairfab/util/fields.h"
 
 namespace hairfab::io {
 
@@ -30,6 +31,11 @@ enum class StrandFormat {
 
 struct StrandWriteOptions {
   bool ascii = false;  // PLY: ascii instead of binary little-endian
+
+  template <class Self, class V>
+  static void fields(Self& s, V& v) {
+    v("ascii", s.ascii, {.help = "PLY: ascii instead of binary little-endian"});
+  }
 };
 
 struct StrandReadOptions {

@@ -29,6 +29,7 @@
 #include <string>
 
 #include "hairfab/core/strands.h"
+#include "hairfab/util/fields.h"
 
 namespace hairfab::io {
 
@@ -45,6 +46,15 @@ struct TfxWriteOptions {
   // during simulation; its own v3 loader pins 2 (AMD's ratboy sample does too,
   // sintel.tfx pins 1). Range [0, 64].
   int immovable_vertices = 2;
+
+  template <class Self, class V>
+  static void fields(Self& s, V& v) {
+    v("immovable_vertices", s.immovable_vertices,
+      {.min = 0,
+       .max = 64,
+       .help = "leading vertices of each strand pinned (w = 0) for TressFX's simulation",
+       .ref = "TressFX v3 loader: 2"});
+  }
   // Throws InvalidArgument naming the field when it is out of range.
   void validate() const;
 };

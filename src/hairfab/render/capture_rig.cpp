@@ -2,12 +2,12 @@
 #include "hairfab/render/capture_rig.h"
 
 #include <Eigen/Geometry>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 
 #include "hairfab/util/error.h"
+#include "hairfab/util/options.h"
 #include "hairfab/util/rng.h"
 
 namespace hairfab {
@@ -36,27 +36,14 @@ Eigen::Matrix3d look_at_rotation(const Eigen::Vector3d& direction) {
       .rotation;
 }
 
-void check_range(double value, double lo, double hi, const char* name, const char* range) {
-  if (!(value >= lo && value <= hi))
-    throw InvalidArgument(name, std::string("must be in ") + range + ", got " +
-                                    std::to_string(value));
-}
-
 }  // namespace
 
 std::string_view capture_rig_name(CaptureRig rig) {
-  switch (rig) {
-    case CaptureRig::kRing8: return "ring8";
-    case CaptureRig::kTPose32: return "tpose32";
-    case CaptureRig::kDome40: return "dome40";
-  }
-  return "?";
+  return enum_name(rig);
 }
 
 std::optional<CaptureRig> parse_capture_rig(std::string_view name) {
-  for (CaptureRig rig : all_capture_rigs())
-    if (capture_rig_name(rig) == name) return rig;
-  return std::nullopt;
+  return parse_enum<CaptureRig>(name);
 }
 
 std::vector<CaptureRig> all_capture_rigs() {
@@ -73,28 +60,16 @@ int capture_rig_size(CaptureRig rig) {
 }
 
 void CaptureRigOptions::validate() const {
-  if (width < 1 || height < 1 || width > 16384 || height > 16384)
-    throw InvalidArgument("resolution", "each side must be in [1, 16384] pixels, got " +
-                                            std::to_string(width) + "x" + std::to_string(height));
-  if (!(vertical_fov_deg > 0 && vertical_fov_deg < 170))
-    throw InvalidArgument("vertical_fov_deg",
-                          "must be in (0, 170), got " + std::to_string(vertical_fov_deg));
-  if (!(margin >= 1) || !std::isfinite(margin))
-    throw InvalidArgument("margin", "must be finite and >= 1, got " + std::to_string(margin));
-  check_range(position_jitter_deg, 0, 20, "position_jitter_deg", "[0, 20] degrees");
-  check_range(rotation_jitter_deg, 0, 20, "rotation_jitter_deg", "[0, 20] degrees");
+  validate_fields(*this, "rig");
   const double horizontal_fov_deg =
       2 * std::atan(std::tan(0.5 * vertical_fov_deg * kDegree) * width / height) / kDegree;
   if (!(rotation_jitter_deg < 0.25 * std::min(vertical_fov_deg, horizontal_fov_deg)))
-    throw InvalidArgument("rotation_jitter_deg",
-                          "must be below a quarter of the field of view, got " +
-                              std::to_string(rotation_jitter_deg));
-  check_range(ring_low_elevation_deg, -89.9, 89.9, "ring_low_elevation_deg", "(-90, 90) degrees");
-  check_range(ring_high_elevation_deg, -89.9, 89.9, "ring_high_elevation_deg",
-              "(-90, 90) degrees");
-  if (!(tpose_spacing_deg > 0 && tpose_spacing_deg <= 45))
-    throw InvalidArgument("tpose_spacing_deg",
-                          "must be in (0, 45] degrees, got " + std::to_string(tpose_spacing_deg));
+    throw InvalidArgument(
+        "rig.rotation_jitter_deg",
+        "must be below a quarter of the field of view (" +
+            detail::format_number(0.25 * std::min(vertical_fov_deg, horizontal_fov_deg)) +
+            "), got " + detail::format_number(rotation_jitter_deg),
+        InvalidArgument::kSentence);
 }
 
 std::vector<Eigen::Vector3d> capture_rig_directions(CaptureRig rig,

@@ -45,17 +45,28 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "hairfab/core/camera.h"
+#include "hairfab/util/fields.h"
 
 namespace hairfab {
 
 enum class CaptureRig { kRing8, kTPose32, kDome40 };
+
+template <>
+struct EnumNames<CaptureRig> {
+  static constexpr std::array<std::pair<CaptureRig, std::string_view>, 3> kNames{
+      {{CaptureRig::kRing8, "ring8"},
+       {CaptureRig::kTPose32, "tpose32"},
+       {CaptureRig::kDome40, "dome40"}}};
+};
 
 std::string_view capture_rig_name(CaptureRig rig);  // ring8, tpose32, dome40
 std::optional<CaptureRig> parse_capture_rig(std::string_view name);
@@ -63,17 +74,63 @@ std::vector<CaptureRig> all_capture_rigs();
 int capture_rig_size(CaptureRig rig);  // 8, 32, 40
 
 struct CaptureRigOptions {
-  int width = 1296, height = 864;    // pixels per image; [1, 16384]
-  double vertical_fov_deg = 30.0;    // field of view of every camera; (0, 170)
-  double margin = 1.1;               // the box spans at most 1 / margin of each image; >= 1
-  double position_jitter_deg = 0.0;  // bound of the position noise about the centre; [0, 20]
-  double rotation_jitter_deg = 0.0;  // bound of the orientation noise; [0, 20], < fov / 4
-  std::uint64_t seed = 1;            // of the jitter
-  double ring_low_elevation_deg = 0.0;    // ring8's lower ring; (-90, 90)
-  double ring_high_elevation_deg = 45.0;  // ring8's upper ring; (-90, 90)
-  double tpose_spacing_deg = 10.0;        // tpose32's T spacing (Luo et al.: 10); (0, 45]
+  int width = 1296, height = 864;
+  double vertical_fov_deg = 30.0;
+  double margin = 1.1;
+  double position_jitter_deg = 0.0;
+  double rotation_jitter_deg = 0.0;
+  std::uint64_t seed = 1;
+  double ring_low_elevation_deg = 0.0;
+  double ring_high_elevation_deg = 45.0;
+  double tpose_spacing_deg = 10.0;
 
-  // Throws InvalidArgument(option, reason).
+  template <class Self, class V>
+  static void fields(Self& s, V& v) {
+    v("width", s.width, {.min = 1, .max = 16384, .unit = "px", .help = "image width"});
+    v("height", s.height, {.min = 1, .max = 16384, .unit = "px", .help = "image height"});
+    v("vertical_fov_deg", s.vertical_fov_deg,
+      {.min = 0,
+       .max = 170,
+       .min_exclusive = true,
+       .max_exclusive = true,
+       .unit = "deg",
+       .help = "Vertical field of view of every camera",
+       .flag = "fov"});
+    v("margin", s.margin, {.min = 1, .help = "the box spans at most 1 / margin of each image"});
+    v("position_jitter_deg", s.position_jitter_deg,
+      {.min = 0, .max = 20, .unit = "deg", .help = "bound of the position noise about the centre"});
+    v("rotation_jitter_deg", s.rotation_jitter_deg,
+      {.min = 0,
+       .max = 20,
+       .unit = "deg",
+       .help = "bound of the orientation noise, below a quarter of the fov"});
+    v("seed", s.seed, {.help = "seed of the jitter"});
+    v("ring_low_elevation_deg", s.ring_low_elevation_deg,
+      {.min = -90,
+       .max = 90,
+       .min_exclusive = true,
+       .max_exclusive = true,
+       .unit = "deg",
+       .help = "ring8's lower ring",
+       .ref = "Echevarria et al. 2014 sec. 4: eye level"});
+    v("ring_high_elevation_deg", s.ring_high_elevation_deg,
+      {.min = -90,
+       .max = 90,
+       .min_exclusive = true,
+       .max_exclusive = true,
+       .unit = "deg",
+       .help = "ring8's upper ring",
+       .ref = "Echevarria et al. 2014 sec. 4"});
+    v("tpose_spacing_deg", s.tpose_spacing_deg,
+      {.min = 0,
+       .max = 45,
+       .min_exclusive = true,
+       .unit = "deg",
+       .help = "tpose32's T spacing",
+       .ref = "Luo et al. 2012 sec. 6: 10"});
+  }
+  // The ranges above; rotation_jitter_deg below a quarter of the smaller
+  // field of view (so every view still sees the box).
   void validate() const;
 };
 

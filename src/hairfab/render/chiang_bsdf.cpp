@@ -9,6 +9,7 @@
 #include <string>
 
 #include "hairfab/util/error.h"
+#include "hairfab/util/options.h"
 
 namespace hairfab {
 namespace {
@@ -140,19 +141,7 @@ using namespace chiang_detail;
 // Options.
 
 void ChiangOptions::validate() const {
-  if (!finite(eta) || !(eta > 1.f) || eta > 10.f)
-    throw InvalidArgument("eta", "must be in (1, 10], got " + std::to_string(eta));
-  if (!finite(beta_m) || !(beta_m > 0.f) || beta_m > 1.f)
-    throw InvalidArgument("beta_m", "must be in (0, 1], got " + std::to_string(beta_m));
-  if (!finite(beta_n) || !(beta_n > 0.f) || beta_n > 1.f)
-    throw InvalidArgument("beta_n", "must be in (0, 1], got " + std::to_string(beta_n));
-  if (!finite(alpha_degrees) || std::abs(alpha_degrees) > 30.f)
-    throw InvalidArgument("alpha_degrees",
-                          "must be in [-30, 30], got " + std::to_string(alpha_degrees));
-  for (int c = 0; c < 3; ++c)
-    if (!finite(sigma_a[c]) || !(sigma_a[c] >= 0.f))
-      throw InvalidArgument(
-          "sigma_a", "must be finite and >= 0 in every channel, got " + std::to_string(sigma_a[c]));
+  validate_fields(*this, "chiang");
 }
 
 // ---------------------------------------------------------------------------

@@ -49,19 +49,51 @@
 #include <array>
 
 #include "hairfab/render/hair_bsdf.h"
+#include "hairfab/util/fields.h"
 
 namespace hairfab {
 
 struct ChiangOptions {
-  float eta = 1.55f;          // index of refraction of the fibre (keratin), > 1
-  float beta_m = 0.3f;        // longitudinal roughness in (0, 1]
-  float beta_n = 0.3f;        // azimuthal roughness in (0, 1]
-  float alpha_degrees = 2.f;  // cuticle scale tilt, degrees, in [-30, 30]
-  // Absorption per unit length, fibre radius = 1 (pbrt's convention), >= 0.
+  float eta = 1.55f;
+  float beta_m = 0.3f;
+  float beta_n = 0.3f;
+  float alpha_degrees = 2.f;
+  // Absorption per unit length, fibre radius = 1 (pbrt's convention).
   // Default: pbrt's HairMaterial default, eumelanin concentration 1.3
   // (brown hair), = 1.3 * (0.419, 0.697, 1.37).
   Rgb sigma_a = Rgb(0.5447f, 0.9061f, 1.781f);
 
+  template <class Self, class V>
+  static void fields(Self& s, V& v) {
+    v("eta", s.eta,
+      {.min = 1,
+       .max = 10,
+       .min_exclusive = true,
+       .help = "index of refraction of the fibre (keratin)",
+       .ref = "Chiang et al. 2016; pbrt-v4 HairMaterial: 1.55"});
+    v("beta_m", s.beta_m,
+      {.min = 0,
+       .max = 1,
+       .min_exclusive = true,
+       .help = "longitudinal roughness",
+       .ref = "Chiang et al. 2016 sec. 4; pbrt-v4: 0.3"});
+    v("beta_n", s.beta_n,
+      {.min = 0,
+       .max = 1,
+       .min_exclusive = true,
+       .help = "azimuthal roughness",
+       .ref = "Chiang et al. 2016 sec. 4; pbrt-v4: 0.3"});
+    v("alpha_degrees", s.alpha_degrees,
+      {.min = -30,
+       .max = 30,
+       .unit = "deg",
+       .help = "cuticle scale tilt",
+       .ref = "pbrt-v4 HairMaterial: 2"});
+    v("sigma_a", s.sigma_a,
+      {.min = 0,
+       .help = "absorption per unit length at fibre radius 1",
+       .ref = "pbrt-v4 HairMaterial: eumelanin 1.3 (Chiang et al. 2016 sec. 4.2)"});
+  }
   void validate() const;
 };
 

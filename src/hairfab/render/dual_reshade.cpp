@@ -14,12 +14,13 @@ DualReshader::DualReshader(const HairScene& scene, const Camera& camera,
                            const HairRenderOptions& options)
     : geometry_options_(options), width_(camera.width), height_(camera.height) {
   options.validate();
+  geometry_options_.samples_per_pixel = options.samples_per_pixel_for(HairIntegrator::kDual);
   camera.validate();
   if (camera.model == CameraModel::kSimpleRadial && camera.k1 != 0.0)
     log_warning("render: radial distortion k1 = ", camera.k1, " is ignored (pinhole rays)");
   const detail::HairLights lights = detail::place_hair_lights(scene, camera, options);
   light_count_ = detail::dual_light_count(lights);
-  const int spp = options.samples_per_pixel;
+  const int spp = *geometry_options_.samples_per_pixel;
   const std::size_t samples = std::size_t(width_) * std::size_t(height_) * std::size_t(spp);
   surfaces_.resize(samples);
   lights_.resize(samples * std::size_t(light_count_));
@@ -48,11 +49,13 @@ DualReshader::DualReshader(const HairScene& scene, const Camera& camera,
 void DualReshader::check_same_geometry(const HairRenderOptions& material) const {
   const HairRenderOptions& g = geometry_options_;
   const auto differs = [](const std::string& option) {
-    throw InvalidArgument(option,
+    throw InvalidArgument("render." + option,
                           "differs from the DualReshader's construction (a geometry option: "
-                          "construct a new DualReshader)");
+                          "construct a new DualReshader)",
+                          InvalidArgument::kSentence);
   };
-  if (material.samples_per_pixel != g.samples_per_pixel) differs("samples_per_pixel");
+  if (material.samples_per_pixel_for(HairIntegrator::kDual) != *g.samples_per_pixel)
+    differs("samples_per_pixel");
   if (material.seed != g.seed) differs("seed");
   if (material.flash_strength != g.flash_strength) differs("flash_strength");
   if (material.flash_elevation_deg != g.flash_elevation_deg) differs("flash_elevation_deg");
@@ -72,9 +75,11 @@ HairImage DualReshader::shade(const HairRenderOptions& material,
                               const DualScatteringTables& tables) const {
   material.validate();
   check_same_geometry(material);
-  const detail::DualShading shading(material, tables);
+  HairRenderOptions resolved = material;
+  resolved.samples_per_pixel = geometry_options_.samples_per_pixel;
+  const detail::DualShading shading(resolved, tables);
   HairImage out{Image(width_, height_, 3), Image(width_, height_, 1), Image(width_, height_, 1)};
-  const int spp = material.samples_per_pixel;
+  const int spp = *resolved.samples_per_pixel;
   const std::size_t lights_per_sample = std::size_t(light_count_);
   parallel_for(
       0, std::size_t(height_),
@@ -93,7 +98,7 @@ HairImage DualReshader::shade(const HairRenderOptions& material,
                       surface.kind == detail::DualHitKind::kMesh ? HairHitKind::kMesh
                                                                  : HairHitKind::kStrand);
           }
-          pixel.store(out, x, y, material);
+          pixel.store(out, x, y, resolved);
         }
       },
       1);

@@ -60,7 +60,7 @@ class DualReshader {
 
   int width() const { return width_; }
   int height() const { return height_; }
-  int samples_per_pixel() const { return geometry_options_.samples_per_pixel; }
+  int samples_per_pixel() const { return *geometry_options_.samples_per_pixel; }
   int light_count() const { return light_count_; }
   // Bytes of cached state per camera sample, and in all.
   std::size_t bytes_per_sample() const;

@@ -355,7 +355,9 @@ HairImage render_hair_dual(const HairScene& scene, const Camera& camera,
   camera.validate();
   if (camera.model == CameraModel::kSimpleRadial && camera.k1 != 0.0)
     log_warning("render: radial distortion k1 = ", camera.k1, " is ignored (pinhole rays)");
-  return render(scene, camera, options, tables);
+  HairRenderOptions o = options;
+  o.samples_per_pixel = options.samples_per_pixel_for(HairIntegrator::kDual);
+  return render(scene, camera, o, tables);
 }
 
 }  // namespace hairfab

@@ -2,23 +2,19 @@
 #include "hairfab/render/framing.h"
 
 #include <Eigen/Geometry>
-
 #include <algorithm>
 #include <cmath>
 #include <string>
 
 #include "hairfab/util/error.h"
+#include "hairfab/util/options.h"
 
 namespace hairfab {
 
 void FramingOptions::validate() const {
-  if (!(vertical_fov_deg > 0 && vertical_fov_deg < 170))
-    throw InvalidArgument("vertical_fov_deg", "must be in (0, 170), got " +
-                                                  std::to_string(vertical_fov_deg));
-  if (!(margin >= 1) || !std::isfinite(margin))
-    throw InvalidArgument("margin", "must be finite and >= 1, got " + std::to_string(margin));
-  if (!up.allFinite() || !(up.norm() > 0))
-    throw InvalidArgument("up", "must be a finite non-zero vector");
+  validate_fields(*this, "framing");
+  if (!(up.norm() > 0))
+    throw InvalidArgument("framing.up", "must not be zero", InvalidArgument::kSentence);
 }
 
 std::optional<Eigen::Vector3d> view_direction(std::string_view name) {

@@ -7,14 +7,30 @@
 #include <string_view>
 
 #include "hairfab/core/camera.h"
+#include "hairfab/util/fields.h"
 
 namespace hairfab {
 
 struct FramingOptions {
-  double vertical_fov_deg = 30.0;  // field of view; (0, 170)
-  double margin = 1.1;             // the box spans at most 1 / margin of the width and height; >= 1
-  Eigen::Vector3d up = Eigen::Vector3d::UnitY();  // world up (+y for every hairfab pipeline)
+  double vertical_fov_deg = 30.0;
+  double margin = 1.1;
+  Eigen::Vector3d up = Eigen::Vector3d::UnitY();
 
+  template <class Self, class V>
+  static void fields(Self& s, V& v) {
+    v("vertical_fov_deg", s.vertical_fov_deg,
+      {.min = 0,
+       .max = 170,
+       .min_exclusive = true,
+       .max_exclusive = true,
+       .unit = "deg",
+       .help = "Vertical field of view",
+       .flag = "fov"});
+    v("margin", s.margin,
+      {.min = 1, .help = "the box spans at most 1 / margin of the width and height"});
+    v("up", s.up, {.help = "world up (+y for every hairfab pipeline), non-zero"});
+  }
+  // The ranges above; up must not be zero.
   void validate() const;
 };
 

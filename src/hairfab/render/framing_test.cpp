@@ -61,6 +61,20 @@ TEST(Framing, BadInputThrows) {
   o = {};
   o.margin = 0.5;
   EXPECT_THROW(o.validate(), InvalidArgument);
+  // The field of view's range is open at both ends (declared max_exclusive):
+  // 170 degrees is out, with the dotted path and the range in the message.
+  o = {};
+  o.vertical_fov_deg = 170;
+  try {
+    o.validate();
+    ADD_FAILURE() << "fov 170 accepted";
+  } catch (const InvalidArgument& e) {
+    EXPECT_STREQ(e.what(), "framing.vertical_fov_deg must be in (0, 170), got 170");
+  }
+  o.vertical_fov_deg = 169.9;
+  EXPECT_NO_THROW(o.validate());
+  o.up = Eigen::Vector3d::Zero();
+  EXPECT_THROW(o.validate(), InvalidArgument);
 }
 
 }  // namespace

@@ -70,8 +70,9 @@ struct PixelAccumulator {
     sum += radiance;
     if (hit_anything) (first_hit == HairHitKind::kStrand ? hair : head) += 1;
   }
+  // options.samples_per_pixel is resolved (set) by the integrator's entry point.
   void store(HairImage& out, int x, int y, const HairRenderOptions& options) const {
-    const int spp = options.samples_per_pixel;
+    const int spp = options.samples_per_pixel.value();
     for (int c = 0; c < 3; ++c) out.color.at(x, y, c) = options.exposure * sum[c] / float(spp);
     out.hair_alpha.at(x, y) = float(hair) / float(spp);
     out.head_alpha.at(x, y) = float(head) / float(spp);
@@ -82,8 +83,8 @@ inline HairImage blank_hair_image(const Camera& camera) {
           Image(camera.width, camera.height, 1)};
 }
 
-// The camera loop: per pixel, samples_per_pixel jittered rays (the pixel
-// centre at 1 spp), each shaded by
+// The camera loop: per pixel, options.samples_per_pixel (resolved by the
+// caller) jittered rays (the pixel centre at 1 spp), each shaded by
 //   Rgb shade(const Eigen::Vector3f& eye, const Eigen::Vector3f& direction, Rng& rng,
 //             HairHitKind* first_hit, bool* hit_anything),
 // averaged and scaled by the exposure; the masks count first hits. Rows in
@@ -93,7 +94,7 @@ HairImage render_pixels(const Camera& camera, const HairRenderOptions& options, 
                         const Shade& shade) {
   HairImage out = blank_hair_image(camera);
   const Eigen::Vector3f eye = camera.center().cast<float>();
-  const int spp = options.samples_per_pixel;
+  const int spp = options.samples_per_pixel.value();
   Progress progress(label, std::uint64_t(camera.height));
   parallel_for(
       0, std::size_t(camera.height),

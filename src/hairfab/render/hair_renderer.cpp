@@ -2,16 +2,17 @@
 #include "hairfab/render/hair_renderer.h"
 
 #include <Eigen/Geometry>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
 
 #include "hairfab/core/units.h"
+#include "hairfab/render/dual_scattering.h"
 #include "hairfab/render/hair_lighting.h"
 #include "hairfab/util/error.h"
 #include "hairfab/util/log.h"
+#include "hairfab/util/options.h"
 #include "hairfab/util/rng.h"
 
 namespace hairfab {
@@ -112,43 +113,12 @@ HairImage render(const Setup& s, const BsdfOptions& bsdf_options, const Camera& 
           bool* any) { return trace_path<Bsdf>(s, bsdf_options, eye, dir, rng, first, any); });
 }
 
-bool finite_non_negative(const Rgb& c) { return c.allFinite() && c.minCoeff() >= 0.f; }
-
 }  // namespace
 
 void HairRenderOptions::validate() const {
-  if (model == HairScatteringModel::kMarschner) marschner.validate();
-  else chiang.validate();
-  if (!(flash_strength >= 0.f) || !std::isfinite(flash_strength))
-    throw InvalidArgument("flash_strength", "must be finite and >= 0");
-  if (!(std::abs(flash_elevation_deg) < 90.f))
-    throw InvalidArgument("flash_elevation_deg", "must be in (-90, 90) degrees");
-  if (sun_direction && (!sun_direction->allFinite() || !(sun_direction->norm() > 0.f)))
-    throw InvalidArgument("sun_direction", "must be a finite non-zero vector");
-  if (!(sun_strength >= 0.f) || !std::isfinite(sun_strength))
-    throw InvalidArgument("sun_strength", "must be finite and >= 0");
-  if (!finite_non_negative(environment)) throw InvalidArgument("environment", "must be finite and >= 0");
-  if (!finite_non_negative(background)) throw InvalidArgument("background", "must be finite and >= 0");
-  if (!finite_non_negative(head_albedo) || head_albedo.maxCoeff() > 1.f)
-    throw InvalidArgument("head_albedo", "must be in [0, 1]");
-  if (samples_per_pixel < 1 || samples_per_pixel > 65536)
-    throw InvalidArgument("samples_per_pixel",
-                          "must be in [1, 65536], got " + std::to_string(samples_per_pixel));
-  if (max_bounces < 1 || max_bounces > 1000)
-    throw InvalidArgument("max_bounces", "must be in [1, 1000], got " + std::to_string(max_bounces));
-  if (!(exposure > 0.f) || !std::isfinite(exposure))
-    throw InvalidArgument("exposure", "must be finite and > 0");
-}
-
-float bonneel_fibre_radius(const Strands& strands) {
-  constexpr double kRadiusMm = 0.12;
-  if (strands.unit != LengthUnit::kUnknown)
-    return float(kRadiusMm / millimeters_per(strands.unit));
-  float lo = std::numeric_limits<float>::max(), hi = -lo;
-  for (const Vec3f& p : strands.points) lo = std::min(lo, p.y()), hi = std::max(hi, p.y());
-  const double height = hi > lo ? double(hi - lo) : 1.0;
-  log_info("render: the strands carry no unit; taking their height as 250 mm for the fibre radius");
-  return float(kRadiusMm * height / 250.0);
+  validate_fields(*this, "render");
+  if (sun_direction && !(sun_direction->norm() > 0.f))
+    throw InvalidArgument("render.sun_direction", "must not be zero", InvalidArgument::kSentence);
 }
 
 HairImage render_hair_path(const HairScene& scene, const Camera& camera,
@@ -157,10 +127,18 @@ HairImage render_hair_path(const HairScene& scene, const Camera& camera,
   camera.validate();
   if (camera.model == CameraModel::kSimpleRadial && camera.k1 != 0.0)
     log_warning("render: radial distortion k1 = ", camera.k1, " is ignored (pinhole rays)");
-  const Setup s{scene, options, detail::place_hair_lights(scene, camera, options)};
-  if (options.model == HairScatteringModel::kMarschner)
-    return render<MarschnerBsdf>(s, options.marschner, camera);
-  return render<ChiangBsdf>(s, options.chiang, camera);
+  HairRenderOptions o = options;
+  o.samples_per_pixel = options.samples_per_pixel_for(HairIntegrator::kPath);
+  const Setup s{scene, o, detail::place_hair_lights(scene, camera, o)};
+  if (o.model == HairScatteringModel::kMarschner)
+    return render<MarschnerBsdf>(s, o.marschner, camera);
+  return render<ChiangBsdf>(s, o.chiang, camera);
+}
+
+HairImage render_hair(const HairScene& scene, const Camera& camera,
+                      const HairRenderOptions& options) {
+  return options.integrator == HairIntegrator::kPath ? render_hair_path(scene, camera, options)
+                                                     : render_hair_dual(scene, camera, options);
 }
 
 }  // namespace hairfab

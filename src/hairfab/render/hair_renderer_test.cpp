@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "hairfab/render/dual_scattering.h"
 #include "hairfab/render/framing.h"
 #include "hairfab/render/melanin.h"
 #include "hairfab/testing/testing.h"
@@ -142,6 +143,27 @@ TEST(HairRenderer, BadOptionsThrow) {
   Camera bad = cam;
   bad.fx = 0;
   EXPECT_THROW(render_hair_path(scene, bad), InvalidArgument);
+}
+
+// Library defaults are the CLI's: auto samples per pixel are 4 with dual
+// scattering and 16 path-traced, and render_hair runs the integrator the
+// options name (the same image as calling it directly).
+TEST(HairRenderer, AutoSamplesAndIntegratorChoice) {
+  HairRenderOptions o;
+  EXPECT_EQ(o.samples_per_pixel_for(HairIntegrator::kDual), 4);
+  EXPECT_EQ(o.samples_per_pixel_for(HairIntegrator::kPath), 16);
+  o.samples_per_pixel = 2;
+  EXPECT_EQ(o.samples_per_pixel_for(HairIntegrator::kPath), 2);
+  const HairScene scene(hair_patch(10, 0.02f), nullptr, {.radius = 0.02f});
+  const Camera cam = patch_camera(6);
+  o.max_bounces = 4;
+  o.integrator = HairIntegrator::kPath;
+  const HairImage path = render_hair(scene, cam, o);
+  EXPECT_EQ(path.color.data, render_hair_path(scene, cam, o).color.data);
+  o.integrator = HairIntegrator::kDual;
+  const HairImage dual = render_hair(scene, cam, o);
+  EXPECT_EQ(dual.color.data, render_hair_dual(scene, cam, o).color.data);
+  EXPECT_NE(dual.color.data, path.color.data);
 }
 
 }  // namespace

@@ -24,11 +24,14 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
 #include "hairfab/spatial/embree_device.h"
 #include "hairfab/util/error.h"
+#include "hairfab/util/log.h"
+#include "hairfab/util/options.h"
 
 namespace hairfab {
 namespace {
@@ -74,18 +77,26 @@ CurvePoint eval_linear(const Eigen::Vector4f* p, float u) {
 }  // namespace
 
 void HairSceneOptions::validate() const {
-  if (!std::isfinite(radius) || radius < 0.f)
-    throw InvalidArgument(
-        "radius",
-        "must be finite and >= 0 (0: use the strands' thickness), got " + std::to_string(radius));
+  validate_fields(*this, "scene");
   switch (curve_type) {
     case HairCurveType::kRoundLinear:
     case HairCurveType::kFlatLinear:
     case HairCurveType::kRoundCatmullRom:
       return;
   }
-  throw InvalidArgument("curve_type",
-                        "unknown curve type " + std::to_string(static_cast<int>(curve_type)));
+  throw InvalidArgument("scene.curve_type",
+                        "is not a curve type: " + std::to_string(static_cast<int>(curve_type)),
+                        InvalidArgument::kSentence);
+}
+
+float bonneel_fibre_radius(const Strands& strands) {
+  constexpr double kRadiusMm = 0.12;
+  if (strands.unit != LengthUnit::kUnknown) return float(kRadiusMm / millimeters_per(strands.unit));
+  float lo = std::numeric_limits<float>::max(), hi = -lo;
+  for (const Vec3f& p : strands.points) lo = std::min(lo, p.y()), hi = std::max(hi, p.y());
+  const double height = hi > lo ? double(hi - lo) : 1.0;
+  log_info("render: the strands carry no unit; taking their height as 250 mm for the fibre radius");
+  return float(kRadiusMm * height / 250.0);
 }
 
 struct HairScene::Impl {
@@ -133,7 +144,12 @@ HairScene::HairScene(const Strands& strands, const TriMesh* mesh, const HairScen
   strands.validate(strand_checks);  // InvalidData: NaN/Inf points, bad offsets or attributes
   const bool use_thickness = options.radius == 0.f;
   if (use_thickness && strands.thickness.empty() && strands.num_points() > 0)
-    throw InvalidArgument("radius", "must be > 0 when the strands carry no per-point thickness");
+    throw InvalidArgument("scene.radius",
+                          "must be > 0 when the strands carry no per-point thickness",
+                          InvalidArgument::kSentence);
+  const float radius = options.radius             ? *options.radius
+                       : strands.num_points() > 0 ? bonneel_fibre_radius(strands)
+                                                  : 0.f;
   if (mesh != nullptr) {
     mesh->validate();  // InvalidData: bad indices, non-finite positions
     if (mesh->faces.empty()) throw InvalidData("HairScene: mesh has no faces");
@@ -158,7 +174,7 @@ HairScene::HairScene(const Strands& strands, const TriMesh* mesh, const HairScen
 
   // Control points and segments.
   const auto radius_of = [&](std::size_t point) {
-    return use_thickness ? 0.5f * strands.thickness[point] : options.radius;
+    return use_thickness ? 0.5f * strands.thickness[point] : radius;
   };
   const auto control_point = [&](std::size_t point) {
     const Vec3f& p = strands.points[point];

@@ -38,30 +38,64 @@
 //            Ng. Flat curves (Embree's Ng is the tangent there): z.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <limits>
 #include <memory>
 #include <optional>
+#include <string_view>
 #include <utility>
 
 #include "hairfab/core/strands.h"
 #include "hairfab/core/trimesh.h"
+#include "hairfab/util/fields.h"
 
 namespace hairfab {
 
 enum class HairCurveType { kRoundLinear, kFlatLinear, kRoundCatmullRom };
 
+template <>
+struct EnumNames<HairCurveType> {
+  static constexpr std::array<std::pair<HairCurveType, std::string_view>, 3> kNames{
+      {{HairCurveType::kRoundLinear, "round"},
+       {HairCurveType::kFlatLinear, "flat"},
+       {HairCurveType::kRoundCatmullRom, "smooth"}}};
+};
+
+// Bonneel et al.'s fibre radius (sec. 3.1: 120 um, thicker than real hair
+// to make up for the sparsity of hair models) in the strands' unit. Files
+// without a unit (TressFX, cyHair) are taken to be a head of hair 25 cm
+// tall (logged). The default of HairSceneOptions::radius.
+float bonneel_fibre_radius(const Strands& strands);
+
 struct HairSceneOptions {
   HairCurveType curve_type = HairCurveType::kRoundLinear;
-  // Fibre radius in the strands' unit. > 0: every fibre has this radius.
-  // 0: the strands' per-point thickness / 2 (then thickness is required).
-  float radius = 0.f;
+  // Fibre radius in the strands' unit. Unset (auto): bonneel_fibre_radius.
+  // > 0: every fibre has this radius. 0: the strands' per-point thickness / 2
+  // (then thickness is required).
+  std::optional<float> radius;
   // RTC_SCENE_FLAG_ROBUST: no traversal shortcuts that can lose hits at mesh
   // edges (slower; for rays that start on the mesh surface).
   bool robust = false;
 
-  // Throws InvalidArgument("radius" or "curve_type", reason): radius negative
-  // or not finite, unknown curve type.
+  template <class Self, class V>
+  static void fields(Self& s, V& v) {
+    v("curve_type", s.curve_type,
+      {.help =
+           "Fibre primitive: round (linear tubes), flat (ribbons facing the ray) or smooth (round "
+           "Catmull-Rom spline)",
+       .flag = "curve"});
+    v("radius", s.radius,
+      {.min = 0,
+       .help =
+           "Fibre radius in the strands' unit, 0: half the strands' thickness; auto: Bonneel et "
+           "al.'s 120 um",
+       .ref = "Bonneel et al. 2009 sec. 3.1",
+       .flag = "radius"});
+    v("robust", s.robust,
+      {.help = "no Embree traversal shortcuts (for rays that start on the mesh)"});
+  }
+  // The ranges above and a known curve type.
   void validate() const;
 };
 

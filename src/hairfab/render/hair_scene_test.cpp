@@ -119,7 +119,7 @@ TEST(HairSceneOptions, ValidateRejectsBadRadius) {
       with_radius(r).validate();
       FAIL() << "radius " << r << " accepted";
     } catch (const InvalidArgument& e) {
-      EXPECT_EQ(e.option(), "radius");
+      EXPECT_EQ(e.option(), "scene.radius");
     }
   }
   HairSceneOptions bad_type;
@@ -131,10 +131,10 @@ TEST(HairScene, BadInputThrows) {
   const Strands good = straight_strand();
   // No thickness and radius 0.
   try {
-    HairScene scene(good, nullptr, HairSceneOptions{});
+    HairScene scene(good, nullptr, with_radius(0.f));
     FAIL() << "radius 0 without thickness accepted";
   } catch (const InvalidArgument& e) {
-    EXPECT_EQ(e.option(), "radius");
+    EXPECT_EQ(e.option(), "scene.radius");
   }
   EXPECT_THROW(HairScene(good, nullptr, with_radius(-0.1f)), InvalidArgument);
   // NaN point.
@@ -286,7 +286,7 @@ TEST(HairScene, ThicknessGivesTheRadius) {
   const float r = 0.1f;
   Strands s = straight_strand();
   s.thickness.assign(s.num_points(), 2.f * r);
-  const HairScene scene(s, nullptr, HairSceneOptions{});  // radius 0: thickness / 2
+  const HairScene scene(s, nullptr, with_radius(0.f));  // radius 0: thickness / 2
   const auto hit = scene.intersect(Vec3f(0.3f, 0.5f * r, 3.f), Vec3f(0, 0, -1));
   ASSERT_TRUE(hit.has_value());
   EXPECT_NEAR(hit->radius, r, 1e-6f);
@@ -295,13 +295,27 @@ TEST(HairScene, ThicknessGivesTheRadius) {
   // A tapered strand: the radius interpolates the thickness along the segment
   // (0.4 / 2 at x = 0 down to 0.2 / 2 at x = 0.5).
   s.thickness = {0.4f, 0.4f, 0.4f, 0.2f, 0.2f};
-  const HairScene tapered(s, nullptr, HairSceneOptions{});
+  const HairScene tapered(s, nullptr, with_radius(0.f));
   const auto t_hit = tapered.intersect(Vec3f(0.25f, 0.f, 3.f), Vec3f(0, 0, -1));
   ASSERT_TRUE(t_hit.has_value());
   EXPECT_EQ(t_hit->segment, 2u);
   EXPECT_NEAR(t_hit->radius, 0.2f - 0.1f * t_hit->u, 1e-5f);
   EXPECT_NEAR(t_hit->radius, 0.15f, 0.01f);
   EXPECT_NEAR(3.f - t_hit->distance, t_hit->radius, 0.01f);  // the cone's top
+}
+
+// The default radius is Bonneel et al.'s 120 um (what `hairfab render`
+// uses), whatever the strands' thickness: 0.012 in centimetres.
+TEST(HairScene, AutoRadiusIsBonneels) {
+  Strands s = straight_strand();
+  s.unit = LengthUnit::kCentimeter;
+  s.thickness.assign(s.num_points(), 0.5f);
+  EXPECT_FLOAT_EQ(bonneel_fibre_radius(s), 0.012f);
+  const HairScene scene(s, nullptr, HairSceneOptions{});
+  const auto hit = scene.intersect(Vec3f(0.3f, 0.f, 3.f), Vec3f(0, 0, -1));
+  ASSERT_TRUE(hit.has_value());
+  EXPECT_NEAR(hit->radius, 0.012f, 1e-6f);
+  EXPECT_FALSE(scene.intersect(Vec3f(0.3f, 0.02f, 3.f), Vec3f(0, 0, -1)).has_value());
 }
 
 TEST(HairScene, CatmullRomFollowsACurvedStrand) {

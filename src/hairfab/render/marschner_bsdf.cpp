@@ -9,6 +9,7 @@
 #include <string>
 
 #include "hairfab/util/error.h"
+#include "hairfab/util/options.h"
 
 namespace hairfab {
 
@@ -276,30 +277,7 @@ float mean(const Rgb& c) {
 }  // namespace
 
 void MarschnerOptions::validate() const {
-  auto finite = [](float x) { return std::isfinite(x); };
-  for (int c = 0; c < 3; ++c)
-    if (!finite(sigma_a[c]) || sigma_a[c] < 0.f)
-      throw InvalidArgument("sigma_a", "must be finite and >= 0 in every channel");
-  if (!finite(cuticle_angle_deg) || std::abs(cuticle_angle_deg) > 20.f)
-    throw InvalidArgument("cuticle_angle_deg", "must be in [-20, 20] degrees");
-  auto check_angle = [&](float v, const char* name) {
-    if (!finite(v) || v <= 0.f || v >= 90.f)
-      throw InvalidArgument(name, "must be in (0, 90) degrees");
-  };
-  check_angle(beta_r_deg, "beta_r_deg");
-  check_angle(beta_tt_deg, "beta_tt_deg");
-  check_angle(beta_trt_deg, "beta_trt_deg");
-  check_angle(caustic_width_deg, "caustic_width_deg");
-  if (!finite(eta) || eta <= 1.f) throw InvalidArgument("eta", "must be finite and > 1");
-  if (!finite(eccentricity) || eccentricity <= std::sqrt(0.5f) || eccentricity > 1.f)
-    throw InvalidArgument("eccentricity",
-                          "must be in (sqrt(1/2), 1] (below, the effective index eta* <= 1)");
-  if (!finite(caustic_power) || caustic_power < 0.f)
-    throw InvalidArgument("caustic_power", "must be finite and >= 0");
-  if (!finite(caustic_fade) || caustic_fade <= 0.f)
-    throw InvalidArgument("caustic_fade", "must be finite and > 0");
-  if (!finite(caustic_limit) || caustic_limit <= 0.f || caustic_limit > 1.f)
-    throw InvalidArgument("caustic_limit", "must be in (0, 1]");
+  validate_fields(*this, "marschner");
 }
 
 struct MarschnerBsdf::Angles {

@@ -47,49 +47,109 @@
 #include <Eigen/Core>
 
 #include "hairfab/render/hair_bsdf.h"
+#include "hairfab/util/fields.h"
 
 namespace hairfab {
 
 struct MarschnerOptions {
-  // Absorption coefficient sigma_a per unit fibre radius (Marschner section
-  // 4.2; Bonneel's A_r, A_g, A_b), >= 0. Default: a medium brown (pbrt-v3's
-  // default eumelanin concentration 1.3 times (0.419, 0.697, 1.37)).
+  // Absorption coefficient sigma_a per unit fibre radius. Default: a medium
+  // brown (pbrt-v3's default eumelanin concentration 1.3 times (0.419,
+  // 0.697, 1.37)).
   Rgb sigma_a = Rgb(0.545f, 0.906f, 1.781f);
-  // Cuticle tilt alpha in degrees, in [-20, 20]; the lobe shifts are
-  // alpha_R = alpha, alpha_TT = -alpha/2, alpha_TRT = -3 alpha/2 (Marschner
-  // section 4.1, Table 1). Bonneel section 3.1: -3.
+  // Cuticle tilt alpha; the lobe shifts are alpha_R = alpha, alpha_TT =
+  // -alpha/2, alpha_TRT = -3 alpha/2 (Marschner section 4.1, Table 1).
   float cuticle_angle_deg = -3.f;
-  // Longitudinal widths (Gaussian standard deviations in theta_h) in degrees,
-  // each in (0, 90) (Marschner Table 1: beta_R 5-10, beta_TT = beta_R / 2,
-  // beta_TRT = 2 beta_R; Bonneel's free alpha_R, alpha_TT, alpha_TRT). The
+  // Longitudinal widths (Gaussian standard deviations in theta_h); the
   // defaults are the middle of Marschner's range.
   float beta_r_deg = 7.5f;
   float beta_tt_deg = 3.75f;
   float beta_trt_deg = 15.f;
-  // Index of refraction eta of the fibre, > 1 (Marschner Table 1; Bonneel 1.55).
   float eta = 1.55f;
-  // Eccentricity a (minor / major axis) of the elliptical cross-section, in
-  // (sqrt(1/2), 1]; 1 = circular (Marschner section 4.3; Bonneel 0.9). Below
-  // sqrt(1/2) the effective index eta*_1 = 2 (eta - 1) a^2 - eta + 2 drops to 1
-  // or below, whatever eta, and the model breaks down.
+  // Eccentricity a (minor / major axis) of the elliptical cross-section; 1 =
+  // circular. Below sqrt(1/2) the effective index eta*_1 = 2 (eta - 1) a^2 -
+  // eta + 2 drops to 1 or below, whatever eta, and the model breaks down.
   float eccentricity = 0.9f;
-  // Caustic power k_G, the glint's scale factor, >= 0 (Marschner Table 1 k_G
-  // 0.5-5; Bonneel 0.4).
   float caustic_power = 0.4f;
-  // Azimuthal width w_c of the caustic glint in degrees, in (0, 90)
-  // (Marschner Table 1: 10-25; Bonneel 1.5).
   float caustic_width_deg = 1.5f;
-  // Range Delta eta' over which the caustic fades out once eta' >= 2, > 0
-  // (Marschner Table 1: 0.2-0.4; Bonneel 0.3).
   float caustic_fade = 0.3f;
-  // Caustic intensity limit Delta h_M, the largest h-interval the glint
-  // gathers, in (0, 1] (Marschner Table 1: 0.5).
   float caustic_limit = 0.5f;
   // M_p as a unit density in theta_i (half the published Gaussian in
   // theta_h), see the energy note above; false = Marschner as published.
   bool unit_longitudinal = true;
 
-  // Throws InvalidArgument naming the option for NaN or out-of-range values.
+  template <class Self, class V>
+  static void fields(Self& s, V& v) {
+    v("sigma_a", s.sigma_a,
+      {.min = 0,
+       .help = "absorption per unit fibre radius (A_r, A_g, A_b)",
+       .ref = "Marschner et al. 2003 sec. 4.2; Bonneel et al. 2009 sec. 3.2"});
+    v("cuticle_angle_deg", s.cuticle_angle_deg,
+      {.min = -20,
+       .max = 20,
+       .unit = "deg",
+       .help = "cuticle tilt alpha",
+       .ref = "Marschner Table 1; Bonneel sec. 3.1: -3"});
+    v("beta_r_deg", s.beta_r_deg,
+      {.min = 0,
+       .max = 90,
+       .min_exclusive = true,
+       .max_exclusive = true,
+       .unit = "deg",
+       .help = "longitudinal width of R",
+       .ref = "Marschner Table 1: 5-10"});
+    v("beta_tt_deg", s.beta_tt_deg,
+      {.min = 0,
+       .max = 90,
+       .min_exclusive = true,
+       .max_exclusive = true,
+       .unit = "deg",
+       .help = "longitudinal width of TT",
+       .ref = "Marschner Table 1: beta_R / 2"});
+    v("beta_trt_deg", s.beta_trt_deg,
+      {.min = 0,
+       .max = 90,
+       .min_exclusive = true,
+       .max_exclusive = true,
+       .unit = "deg",
+       .help = "longitudinal width of TRT",
+       .ref = "Marschner Table 1: 2 beta_R"});
+    v("eta", s.eta,
+      {.min = 1,
+       .min_exclusive = true,
+       .help = "index of refraction of the fibre",
+       .ref = "Marschner Table 1; Bonneel 1.55"});
+    v("eccentricity", s.eccentricity,
+      {.min = 0.70710678118654752,
+       .max = 1,
+       .min_exclusive = true,
+       .help = "minor / major axis of the cross-section, above sqrt(1/2)",
+       .ref = "Marschner sec. 4.3; Bonneel 0.9"});
+    v("caustic_power", s.caustic_power,
+      {.min = 0,
+       .help = "k_G, the glint's scale factor",
+       .ref = "Marschner Table 1: 0.5-5; Bonneel 0.4"});
+    v("caustic_width_deg", s.caustic_width_deg,
+      {.min = 0,
+       .max = 90,
+       .min_exclusive = true,
+       .max_exclusive = true,
+       .unit = "deg",
+       .help = "w_c, azimuthal width of the glint",
+       .ref = "Marschner Table 1: 10-25; Bonneel 1.5"});
+    v("caustic_fade", s.caustic_fade,
+      {.min = 0,
+       .min_exclusive = true,
+       .help = "Delta eta', the caustic fade range once eta' >= 2",
+       .ref = "Marschner Table 1: 0.2-0.4; Bonneel 0.3"});
+    v("caustic_limit", s.caustic_limit,
+      {.min = 0,
+       .max = 1,
+       .min_exclusive = true,
+       .help = "Delta h_M, the largest h-interval the glint gathers",
+       .ref = "Marschner Table 1: 0.5"});
+    v("unit_longitudinal", s.unit_longitudinal,
+      {.help = "M_p as a unit density in theta_i; false: Marschner as published"});
+  }
   void validate() const;
 };
 

@@ -334,7 +334,7 @@ TEST(MarschnerBsdf, BadOptionsThrowInvalidArgument) {
       MarschnerBsdf bsdf(o);
       ADD_FAILURE() << c.name << " did not throw";
     } catch (const InvalidArgument& e) {
-      EXPECT_EQ(e.option(), c.name);
+      EXPECT_EQ(e.option(), "marschner." + std::string(c.name)) << e.what();
     }
   }
 }

@@ -7,29 +7,16 @@
 
 #include "hairfab/spatial/ray_caster.h"
 #include "hairfab/util/error.h"
+#include "hairfab/util/options.h"
 #include "hairfab/util/parallel.h"
 #include "hairfab/util/rng.h"
 
 namespace hairfab {
-namespace {
-
-bool finite_non_negative(float v) { return std::isfinite(v) && v >= 0.f; }
-
-}  // namespace
-
 void MeshRenderOptions::validate() const {
-  if (!base_color.allFinite() || base_color.minCoeff() < 0.f)
-    throw InvalidArgument("base_color", "must be finite and >= 0");
-  if (!background.allFinite() || background.minCoeff() < 0.f)
-    throw InvalidArgument("background", "must be finite and >= 0");
-  if (!finite_non_negative(headlight)) throw InvalidArgument("headlight", "must be finite and >= 0");
-  if (!finite_non_negative(key_light)) throw InvalidArgument("key_light", "must be finite and >= 0");
-  if (!finite_non_negative(ambient)) throw InvalidArgument("ambient", "must be finite and >= 0");
-  if (!key_direction.allFinite() || !(key_direction.norm() > 0.f))
-    throw InvalidArgument("key_direction", "must be a finite non-zero vector");
-  if (samples_per_pixel < 1 || samples_per_pixel > 1024)
-    throw InvalidArgument("samples_per_pixel",
-                          "must be in [1, 1024], got " + std::to_string(samples_per_pixel));
+  validate_fields(*this, "mesh_render");
+  if (!(key_direction.norm() > 0.f))
+    throw InvalidArgument("mesh_render.key_direction", "must not be zero",
+                          InvalidArgument::kSentence);
 }
 
 Image render_mesh(const TriMesh& mesh, const Camera& camera, const MeshRenderOptions& options) {

@@ -7,12 +7,16 @@
 #include "hairfab/render/dual_scattering.h"
 #include "hairfab/util/error.h"
 #include "hairfab/util/log.h"
+#include "hairfab/util/options.h"
 #include "hairfab/util/parallel.h"
 #include "hairfab/util/timer.h"
 
 namespace hairfab {
 
-void SyntheticCaptureOptions::validate() const { render.validate(); }
+void SyntheticCaptureOptions::validate() const {
+  validate_fields(*this, "capture");
+  render.validate();  // its cross-field rules
+}
 
 std::optional<float> projected_orientation(const Camera& camera, const Eigen::Vector3d& point,
                                            const Eigen::Vector3d& tangent) {
@@ -69,8 +73,9 @@ SyntheticView render_view(const HairScene& scene, const Camera& camera,
   if (options.render_images) {
     HairRenderOptions ro = options.render;
     ro.seed = unsigned(ro.seed + view_index);
-    HairImage image = tables ? render_hair_dual(scene, camera, ro, *tables)
-                             : render_hair_dual(scene, camera, ro);
+    HairImage image = ro.integrator == HairIntegrator::kPath ? render_hair_path(scene, camera, ro)
+                      : tables ? render_hair_dual(scene, camera, ro, *tables)
+                               : render_hair_dual(scene, camera, ro);
     view.color = std::move(image.color);
     view.hair_coverage = std::move(image.hair_alpha);
   }
@@ -93,7 +98,8 @@ void render_synthetic_capture(const HairScene& scene, const Scene& rig,
   if (rig.views.empty()) throw InvalidArgument("rig", "has no views");
   // The fibre material is the same in every view: one set of tables.
   std::optional<DualScatteringTables> tables;
-  if (options.render_images) tables = build_dual_scattering_tables(options.render);
+  if (options.render_images && options.render.integrator == HairIntegrator::kDual)
+    tables = build_dual_scattering_tables(options.render);
   for (std::size_t i = 0; i < rig.views.size(); ++i) {
     Timer timer;
     const SyntheticView view = render_view(scene, rig.views[i].camera, options, i,

@@ -48,18 +48,19 @@
 namespace hairfab {
 
 struct SyntheticCaptureOptions {
-  // The photographs: render_hair_dual with these options (flash at each
-  // camera by default); the seed of view i is render.seed + i.
-  HairRenderOptions render = default_render_options();
+  // The photographs: render_hair with these options (dual scattering with
+  // the flash at each camera and 4 samples per pixel by default); the seed
+  // of view i is render.seed + i.
+  HairRenderOptions render;
   // Skip the photographs (ground truth only; color stays empty).
   bool render_images = true;
 
-  static HairRenderOptions default_render_options() {
-    HairRenderOptions o;
-    o.samples_per_pixel = 4;
-    return o;
+  template <class Self, class V>
+  static void fields(Self& s, V& v) {
+    v("render", s.render);
+    v("render_images", s.render_images,
+      {.help = "Ground truth and cameras only, no photographs (fast)", .flag = "no-images"});
   }
-  // Throws InvalidArgument(option, reason) (the render options' checks).
   void validate() const;
 };
 

@@ -11,6 +11,7 @@
 
 #include "hairfab/util/check.h"
 #include "hairfab/util/error.h"
+#include "hairfab/util/options.h"
 
 namespace hairfab {
 namespace {
@@ -98,8 +99,7 @@ constexpr int kStackSize = 2 * TriangleBvh::kMaxDepth + 2;
 }  // namespace
 
 void MeshDistanceOptions::validate() const {
-  if (max_leaf_size < 1 || max_leaf_size > 64)
-    throw InvalidArgument("max_leaf_size", "must be in [1, 64]");
+  validate_fields(*this, "mesh_distance");
 }
 
 MeshDistance::MeshDistance(const TriMesh& mesh, const MeshDistanceOptions& options) {

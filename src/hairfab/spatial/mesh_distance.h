@@ -21,16 +21,22 @@
 
 #include "hairfab/core/trimesh.h"
 #include "hairfab/spatial/triangle_bvh.h"
+#include "hairfab/util/fields.h"
 
 namespace hairfab {
 
 struct MeshDistanceOptions {
-  // Throw InvalidData at construction unless every directed edge has exactly
-  // one opposite (closed, oriented, edge-manifold), which signed queries need.
   bool require_closed = false;
-  // Largest number of triangles in a BVH leaf; in [1, 64].
   int max_leaf_size = 8;
 
+  template <class Self, class V>
+  static void fields(Self& s, V& v) {
+    v("require_closed", s.require_closed,
+      {.help =
+           "throw unless every directed edge has exactly one opposite (signed queries need it)"});
+    v("max_leaf_size", s.max_leaf_size,
+      {.min = 1, .max = 64, .help = "largest number of triangles in a BVH leaf"});
+  }
   void validate() const;
 };
 

@@ -5,16 +5,11 @@
 #include <string>
 
 #include "hairfab/util/error.h"
+#include "hairfab/util/options.h"
 #include "hairfab/util/parallel.h"
 
 namespace hairfab {
 namespace {
-
-void check_range(float value, float lo, float hi, const char* name) {
-  if (!(value >= lo && value <= hi))
-    throw InvalidArgument(name, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) +
-                                    "], got " + std::to_string(value));
-}
 
 TriMesh to_centimetres(const TriMesh& mesh) {
   TriMesh m;
@@ -30,12 +25,7 @@ TriMesh to_centimetres(const TriMesh& mesh) {
 
 }  // namespace
 
-void MeshHeadOptions::validate() const {
-  check_range(scalp_min_height, 0, 1, "scalp_min_height");
-  check_range(face_front, -1, 1, "face_front");
-  check_range(forehead_height, 0, 1, "forehead_height");
-  check_range(min_normal_y, -1, 1, "min_normal_y");
-}
+void MeshHeadOptions::validate() const { validate_fields(*this, "mesh_head"); }
 
 MeshHead::MeshHead(const TriMesh& mesh, const MeshHeadOptions& options)
     : mesh_((options.validate(), to_centimetres(mesh))), distance_(mesh_) {

@@ -11,6 +11,7 @@
 #include "hairfab/core/trimesh.h"
 #include "hairfab/spatial/mesh_distance.h"
 #include "hairfab/spatial/parametric_head.h"
+#include "hairfab/util/fields.h"
 
 namespace hairfab {
 
@@ -22,11 +23,28 @@ namespace hairfab {
 // more than face_front * D in front of the box centre and below
 // forehead_height * H.
 struct MeshHeadOptions {
-  float scalp_min_height = 0.55f;  // [0, 1]
-  float face_front = 0.25f;        // [-1, 1]
-  float forehead_height = 0.78f;   // [0, 1]
-  float min_normal_y = -0.3f;      // [-1, 1]
+  float scalp_min_height = 0.55f;
+  float face_front = 0.25f;
+  float forehead_height = 0.78f;
+  float min_normal_y = -0.3f;
 
+  template <class Self, class V>
+  static void fields(Self& s, V& v) {
+    v("scalp_min_height", s.scalp_min_height,
+      {.min = 0,
+       .max = 1,
+       .help = "scalp faces lie at least this fraction of the height above the bottom"});
+    v("face_front", s.face_front,
+      {.min = -1,
+       .max = 1,
+       .help = "the face region starts this fraction of the half depth in front of the centre"});
+    v("forehead_height", s.forehead_height,
+      {.min = 0,
+       .max = 1,
+       .help = "the face region ends this fraction of the height above the bottom"});
+    v("min_normal_y", s.min_normal_y,
+      {.min = -1, .max = 1, .help = "scalp normals point at most this far down"});
+  }
   void validate() const;
 };
 

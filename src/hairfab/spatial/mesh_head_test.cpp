@@ -111,7 +111,8 @@ TEST(MeshHead, RejectsBadInput) {
     MeshHead head(parametric().mesh(4), bad);
     ADD_FAILURE() << "accepted";
   } catch (const InvalidArgument& e) {
-    EXPECT_EQ(e.option(), "scalp_min_height");
+    EXPECT_EQ(e.option(), "mesh_head.scalp_min_height");
+    EXPECT_STREQ(e.what(), "mesh_head.scalp_min_height must be in [0, 1], got 2");
   }
   bad = {};
   bad.min_normal_y = std::nanf("");

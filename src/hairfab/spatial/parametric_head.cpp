@@ -16,6 +16,7 @@
 
 #include "hairfab/util/check.h"
 #include "hairfab/util/error.h"
+#include "hairfab/util/options.h"
 #include "hairfab/util/parallel.h"
 
 namespace hairfab {
@@ -161,12 +162,6 @@ void icosphere(int n, std::vector<V3>& dirs, std::vector<Face>& faces) {
   }
 }
 
-void check_range(float value, float lo, float hi, const char* name) {
-  if (!(value >= lo && value <= hi))
-    throw InvalidArgument(name, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) +
-                                    "], got " + std::to_string(value));
-}
-
 }  // namespace
 
 Vec3f push_outside(const HeadModel& head, const Vec3f& p) {
@@ -276,15 +271,7 @@ TriangleAreaSampler::Sample TriangleAreaSampler::uniform(Rng& rng) const {
 
 // --- ParametricHead -----------------------------------------------------------
 
-void ParametricHeadOptions::validate() const {
-  check_range(scale, 0.01f, 100.f, "scale");
-  check_range(hairline_front_deg, -85.f, 85.f, "hairline_front_deg");
-  check_range(hairline_side_deg, -85.f, 85.f, "hairline_side_deg");
-  check_range(hairline_back_deg, -85.f, 85.f, "hairline_back_deg");
-  if (sampling_resolution < 4 || sampling_resolution > 256)
-    throw InvalidArgument("sampling_resolution",
-                          "must be in [4, 256], got " + std::to_string(sampling_resolution));
-}
+void ParametricHeadOptions::validate() const { validate_fields(*this, "parametric_head"); }
 
 ParametricHead::ParametricHead(const ParametricHeadOptions& options) : options_(options) {
   options_.validate();

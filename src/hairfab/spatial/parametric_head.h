@@ -36,6 +36,7 @@
 #include <vector>
 
 #include "hairfab/core/trimesh.h"
+#include "hairfab/util/fields.h"
 #include "hairfab/util/rng.h"
 
 namespace hairfab {
@@ -131,15 +132,38 @@ class TriangleAreaSampler {
 };
 
 struct ParametricHeadOptions {
-  float scale = 1.f;  // uniform size factor, in [0.01, 100]; 1 = 21 cm chin to crown
-  bool neck = true;   // include the neck (down to 16 cm below the centre)
-  float hairline_front_deg =
-      25.f;  // scalp's lower edge above the forehead, degrees of elevation, [-85, 85]
-  float hairline_side_deg = 0.f;    // scalp's lower edge above the ears, degrees, [-85, 85]
-  float hairline_back_deg = -45.f;  // scalp's lower edge at the nape, degrees, [-85, 85]
-  int sampling_resolution =
-      48;  // icosphere subdivision of the mesh the root sampler stratifies over, [4, 256]
+  float scale = 1.f;
+  bool neck = true;
+  float hairline_front_deg = 25.f;
+  float hairline_side_deg = 0.f;
+  float hairline_back_deg = -45.f;
+  int sampling_resolution = 48;
+  int mesh_resolution = 48;
 
+  template <class Self, class V>
+  static void fields(Self& s, V& v) {
+    v("scale", s.scale,
+      {.min = 0.01, .max = 100, .help = "uniform size factor; 1 = 21 cm chin to crown"});
+    v("neck", s.neck, {.help = "include the neck (down to 16 cm below the centre)"});
+    v("hairline_front_deg", s.hairline_front_deg,
+      {.min = -85,
+       .max = 85,
+       .unit = "deg",
+       .help = "scalp's lower edge above the forehead (elevation)"});
+    v("hairline_side_deg", s.hairline_side_deg,
+      {.min = -85, .max = 85, .unit = "deg", .help = "scalp's lower edge above the ears"});
+    v("hairline_back_deg", s.hairline_back_deg,
+      {.min = -85, .max = 85, .unit = "deg", .help = "scalp's lower edge at the nape"});
+    v("sampling_resolution", s.sampling_resolution,
+      {.min = 4,
+       .max = 256,
+       .help = "icosphere subdivision of the mesh the root sampler stratifies over"});
+    v("mesh_resolution", s.mesh_resolution,
+      {.min = 4,
+       .max = 512,
+       .help = "Tessellation of the head mesh (mesh()): 20 r^2 triangles",
+       .flag = "head-resolution"});
+  }
   void validate() const;
 };
 
@@ -163,7 +187,9 @@ class ParametricHead final : public HeadModel {
   // below 1e-5 cm). Connectivity is that of the icosphere, so the mesh is
   // exactly closed. Fills normals (analytic) and the vertex scalar "scalp"
   // (1 on scalp vertices, else 0); unit cm. resolution in [1, 512].
-  TriMesh mesh(int resolution = 32) const;
+  TriMesh mesh(int resolution) const;
+  // The mesh at options().mesh_resolution.
+  TriMesh mesh() const { return mesh(options_.mesh_resolution); }
 
   // The surface point on the ray from the projection centre through p.
   Vec3f project_to_surface(const Vec3f& p) const;

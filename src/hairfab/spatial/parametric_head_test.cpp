@@ -217,7 +217,7 @@ TEST(ParametricHead, RejectsBadOptions) {
       ParametricHead head(o);
       ADD_FAILURE() << field << " accepted";
     } catch (const InvalidArgument& e) {
-      EXPECT_EQ(e.option(), field);
+      EXPECT_EQ(e.option(), "parametric_head." + field) << e.what();
     }
   };
   ParametricHeadOptions o;
@@ -235,8 +235,20 @@ TEST(ParametricHead, RejectsBadOptions) {
   o = {};
   o.sampling_resolution = 3;
   expect_bad(o, "sampling_resolution");
+  o = {};
+  o.mesh_resolution = 3;
+  expect_bad(o, "mesh_resolution");
   EXPECT_THROW(default_head().mesh(0), InvalidArgument);
   EXPECT_THROW(default_head().mesh(513), InvalidArgument);
+}
+
+// mesh() without a resolution is the head mesh `hairfab generate --head-out`
+// writes: 20 r^2 faces at the declared default (48).
+TEST(ParametricHead, MeshResolutionComesFromTheOptions) {
+  EXPECT_EQ(default_head().mesh().num_faces(), 20u * 48 * 48);
+  ParametricHeadOptions o;
+  o.mesh_resolution = 8;
+  EXPECT_EQ(ParametricHead(o).mesh().num_faces(), 20u * 8 * 8);
 }
 
 TEST(ParametricHead, HighHairlineLeavesASmallCrown) {

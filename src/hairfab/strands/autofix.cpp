@@ -9,6 +9,7 @@
 
 #include "hairfab/spatial/point_index.h"
 #include "hairfab/util/error.h"
+#include "hairfab/util/options.h"
 #include "hairfab/util/parallel.h"
 
 namespace hairfab {
@@ -157,10 +158,7 @@ void choose_roots(std::size_t ns, const std::vector<char>& keep_strand,
 
 }  // namespace
 
-void AutofixOptions::validate() const {
-  if (!(epsilon >= 0) || !std::isfinite(epsilon))
-    throw InvalidArgument("epsilon", "must be finite and >= 0");
-}
+void AutofixOptions::validate() const { validate_fields(*this, "autofix"); }
 
 Strands autofix(const Strands& in, const AutofixOptions& opt, AutofixReport* report_out) {
   opt.validate();

@@ -28,21 +28,45 @@
 // The result passes Strands::validate() (with allow_single_point as set).
 #pragma once
 
+#include <array>
 #include <cstddef>
+#include <string_view>
+#include <utility>
 
 #include "hairfab/core/strands.h"
 #include "hairfab/spatial/mesh_distance.h"
+#include "hairfab/util/fields.h"
 
 namespace hairfab {
 
 enum class RootOrder { kKeep, kAuto };
 
-struct AutofixOptions {
-  float epsilon = 0;               // duplicate distance in strand units, >= 0 (0: exact duplicates)
-  bool drop_short_strands = true;  // drop strands left with a single point
-  RootOrder root_order = RootOrder::kAuto;  // reorder strands root first
-  const MeshDistance* scalp = nullptr;      // optional head/scalp: roots are the ends nearer it
+template <>
+struct EnumNames<RootOrder> {
+  static constexpr std::array<std::pair<RootOrder, std::string_view>, 2> kNames{
+      {{RootOrder::kKeep, "keep"}, {RootOrder::kAuto, "auto"}}};
+};
 
+struct AutofixOptions {
+  float epsilon = 0;
+  bool drop_short_strands = true;
+  RootOrder root_order = RootOrder::kAuto;
+  // Optional head/scalp: roots are the ends nearer it (not a declared field:
+  // a mesh, given by the caller; the CLI has no flag for it).
+  const MeshDistance* scalp = nullptr;
+
+  template <class Self, class V>
+  static void fields(Self& s, V& v) {
+    v("epsilon", s.epsilon,
+      {.min = 0,
+       .help = "points closer than this to the previous kept one (strands' unit) are duplicates; "
+               "0: exact",
+       .flag = "epsilon"});
+    v("drop_short_strands", s.drop_short_strands,
+      {.help = "drop strands left with a single point", .flag = "keep-short"});
+    v("root_order", s.root_order,
+      {.help = "reorder strands root first (auto) or keep them as they are"});
+  }
   void validate() const;
 };
 

@@ -6,22 +6,11 @@
 
 #include "hairfab/strands/strand_stats.h"
 #include "hairfab/util/error.h"
+#include "hairfab/util/options.h"
 #include "hairfab/util/parallel.h"
 
 namespace hairfab {
 namespace {
-
-constexpr std::array<std::pair<FilterKey, std::string_view>, 9> kKeyNames{{
-    {FilterKey::kLength, "length"},
-    {FilterKey::kNumPoints, "num_points"},
-    {FilterKey::kNumSegments, "num_segments"},
-    {FilterKey::kMeanCurvature, "mean_curvature"},
-    {FilterKey::kMaxCurvature, "max_curvature"},
-    {FilterKey::kMaxTurningAngle, "max_turning_angle"},
-    {FilterKey::kTurningAngleSum, "turning_angle_sum"},
-    {FilterKey::kMinSegmentLength, "min_segment_length"},
-    {FilterKey::kMaxSegmentLength, "max_segment_length"},
-}};
 
 double key_value(const StrandMeasures& m, FilterKey key) {
   switch (key) {
@@ -50,21 +39,20 @@ double key_value(const StrandMeasures& m, FilterKey key) {
 }  // namespace
 
 std::string_view filter_key_name(FilterKey key) {
-  for (const auto& [k, name] : kKeyNames)
-    if (k == key) return name;
-  return "unknown";
+  return enum_name(key);
 }
 
 std::optional<FilterKey> parse_filter_key(std::string_view name) {
-  for (const auto& [k, n] : kKeyNames)
-    if (n == name) return k;
-  return std::nullopt;
+  return parse_enum<FilterKey>(name);
 }
 
 void FilterOptions::validate() const {
-  if (std::isnan(min)) throw InvalidArgument("min", "must be a number (may be -inf)");
-  if (std::isnan(max)) throw InvalidArgument("max", "must be a number (may be +inf)");
-  if (min > max) throw InvalidArgument("max", "must be >= min");
+  validate_fields(*this, "filter");
+  if (min > max)
+    throw InvalidArgument("filter.max",
+                          "must be >= filter.min (" + detail::format_number(min) + "), got " +
+                              detail::format_number(max),
+                          InvalidArgument::kSentence);
 }
 
 std::vector<double> strand_key_values(const Strands& strands, FilterKey key) {

@@ -4,13 +4,16 @@
 // units, curvature in 1/unit, angles in degrees.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <limits>
 #include <optional>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "hairfab/core/strands.h"
+#include "hairfab/util/fields.h"
 
 namespace hairfab {
 
@@ -26,18 +29,42 @@ enum class FilterKey {
   kMaxSegmentLength,  // longest segment
 };
 
-// "length", "num_points", "num_segments", "mean_curvature", "max_curvature",
-// "max_turning_angle", "turning_angle_sum", "min_segment_length",
-// "max_segment_length".
+template <>
+struct EnumNames<FilterKey> {
+  static constexpr std::array<std::pair<FilterKey, std::string_view>, 9> kNames{{
+      {FilterKey::kLength, "length"},
+      {FilterKey::kNumPoints, "num_points"},
+      {FilterKey::kNumSegments, "num_segments"},
+      {FilterKey::kMeanCurvature, "mean_curvature"},
+      {FilterKey::kMaxCurvature, "max_curvature"},
+      {FilterKey::kMaxTurningAngle, "max_turning_angle"},
+      {FilterKey::kTurningAngleSum, "turning_angle_sum"},
+      {FilterKey::kMinSegmentLength, "min_segment_length"},
+      {FilterKey::kMaxSegmentLength, "max_segment_length"},
+  }};
+};
+
+// The names above ("length", "num_points", ...); parse_filter_key is nullopt
+// for any other name.
 std::string_view filter_key_name(FilterKey key);
 std::optional<FilterKey> parse_filter_key(std::string_view name);
 
 struct FilterOptions {
-  FilterKey key = FilterKey::kLength;                     // the measure compared
-  double min = -std::numeric_limits<double>::infinity();  // inclusive lower bound
-  double max = std::numeric_limits<double>::infinity();   // inclusive upper bound, >= min
-  bool invert = false;                                    // drop the strands in range instead
+  FilterKey key = FilterKey::kLength;
+  double min = -std::numeric_limits<double>::infinity();
+  double max = std::numeric_limits<double>::infinity();
+  bool invert = false;
 
+  template <class Self, class V>
+  static void fields(Self& s, V& v) {
+    v("key", s.key, {.help = "the per-strand measure compared", .flag = "key"});
+    v("min", s.min,
+      {.allow_infinite = true, .help = "inclusive lower bound (-inf: none)", .flag = "min"});
+    v("max", s.max,
+      {.allow_infinite = true, .help = "inclusive upper bound (inf: none)", .flag = "max"});
+    v("invert", s.invert, {.help = "drop the strands in range instead", .flag = "invert"});
+  }
+  // Numbers (infinite bounds allowed) with min <= max.
   void validate() const;
 };
 

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "hairfab/util/error.h"
+#include "hairfab/util/options.h"
 #include "hairfab/util/parallel.h"
 #include "hairfab/util/rng.h"
 
@@ -22,12 +23,7 @@ double profile(double alpha, double p, bool keep_roots) {
 }  // namespace
 
 void GeometricNoiseOptions::validate() const {
-  if (!std::isfinite(amplitude) || !(amplitude >= 0))
-    throw InvalidArgument("amplitude", "must be finite and >= 0");
-  if (!std::isfinite(scale) || !(scale >= 0))
-    throw InvalidArgument("scale", "must be finite and >= 0 (0 = automatic)");
-  if (!std::isfinite(max_frequency) || !(max_frequency >= 0))
-    throw InvalidArgument("max_frequency", "must be finite and >= 0");
+  validate_fields(*this, "noise");
 }
 
 GeometricNoiseDraw draw_geometric_noise(std::uint64_t seed, std::size_t strand_index,
@@ -61,7 +57,10 @@ Strands add_geometric_noise(const Strands& in, const GeometricNoiseOptions& opt)
   const double gain = static_cast<double>(opt.amplitude) * a;
   if (!(gain > 0)) return out;
   if (gain > 1e30)
-    throw InvalidArgument("scale", "amplitude * scale must be <= 1e30 (float range)");
+    throw InvalidArgument("noise.scale",
+                          "times noise.amplitude must be at most 1e30 (float range), got " +
+                              detail::format_number(gain),
+                          InvalidArgument::kSentence);
   parallel_for(0, in.num_strands(), [&](std::size_t s) {
     const auto src = in.strand(s);
     const std::size_t n = src.size();

@@ -27,6 +27,7 @@
 #include <cstdint>
 
 #include "hairfab/core/strands.h"
+#include "hairfab/util/fields.h"
 
 namespace hairfab {
 
@@ -36,13 +37,29 @@ namespace hairfab {
 inline constexpr double kGeometricNoiseAutoScaleFraction = 0.01;
 
 struct GeometricNoiseOptions {
-  float amplitude = 0.65f;  // N_g, finite >= 0; middle of Bonneel's sampled range U[0.3, 1]
-  double scale = 0;         // A in strand units, finite >= 0; 0 = auto (see above)
-  float max_frequency = 8;  // p ~ U[0, max_frequency], finite >= 0; the paper's p in [0, 8]
-  std::uint64_t seed = 1;   // per-strand draws use Rng::for_item(seed, strand index)
-  bool keep_roots = true;   // subtract the root term so roots stay on the scalp (deviation)
+  float amplitude = 0.65f;
+  double scale = 0;
+  float max_frequency = 8;
+  std::uint64_t seed = 1;
+  bool keep_roots = true;
 
-  // Throws InvalidArgument naming the offending option.
+  template <class Self, class V>
+  static void fields(Self& s, V& v) {
+    v("amplitude", s.amplitude,
+      {.min = 0,
+       .help = "N_g, the noise amplitude (the middle of Bonneel's sampled range U[0.3, 1])",
+       .ref = "Bonneel et al. 2009 sec. 3.3, eq. 1"});
+    v("scale", s.scale,
+      {.min = 0,
+       .help = "A, the modeling scale in the strands' unit; 0 = 1% of the bounding-box diagonal"});
+    v("max_frequency", s.max_frequency,
+      {.min = 0,
+       .help = "p ~ U[0, max_frequency]",
+       .ref = "Bonneel et al. 2009 eq. 1: p in [0, 8]"});
+    v("seed", s.seed, {.help = "per-strand draws use Rng::for_item(seed, strand index)"});
+    v("keep_roots", s.keep_roots,
+      {.help = "subtract the root term so roots stay on the scalp (a deviation)"});
+  }
   void validate() const;
 };
 

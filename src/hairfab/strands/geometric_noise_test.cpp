@@ -283,7 +283,7 @@ TEST(GeometricNoiseTest, BadOptionsAndStrandsThrow) {
       add_geometric_noise(in, o);
       ADD_FAILURE() << "expected InvalidArgument for " << name;
     } catch (const InvalidArgument& e) {
-      EXPECT_EQ(e.option(), name);
+      EXPECT_EQ(e.option(), "noise." + name) << e.what();
     }
   };
   for (float v : {-0.1f, nan, inf}) {

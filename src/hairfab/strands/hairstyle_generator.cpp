@@ -10,15 +10,13 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
-#include <array>
 #include <cmath>
-#include <cstdio>
-#include <limits>
 #include <string>
 
 #include "hairfab/spatial/point_index.h"
 #include "hairfab/util/check.h"
 #include "hairfab/util/error.h"
+#include "hairfab/util/options.h"
 #include "hairfab/util/parallel.h"
 #include "hairfab/util/progress.h"
 #include "hairfab/util/rng.h"
@@ -52,32 +50,11 @@ constexpr float kClumpReach = 0.4f;
 constexpr std::uint64_t kRootSalt = 0x726f6f74735f5f31ull;
 constexpr std::uint64_t kGuideRootSalt = 0x6775696465727431ull;
 constexpr std::uint64_t kGuideSalt = 0x6775696465733031ull;
-constexpr std::size_t kMaxCount = 2'000'000, kMaxPoints = 10'000;
+// count * points_per_strand at most (600 MB of points).
 constexpr std::size_t kMaxTotalPoints = 50'000'000;
 
 const HairStyle kStyles[] = {HairStyle::kStraight, HairStyle::kWavy, HairStyle::kCurly,
                              HairStyle::kLong, HairStyle::kShort};
-
-// Shortest readable form (%g) for messages: "2e+06", not "2000000.000000".
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
-}
-
-std::string range_text(double lo, double hi, double value) {
-  return "must be in [" + num(lo) + ", " + num(hi) + "], got " + num(value);
-}
-
-void check_range(double value, double lo, double hi, const char* name) {
-  if (!(value >= lo && value <= hi)) throw InvalidArgument(name, range_text(lo, hi, value));
-}
-
-void check_positive(double value, double hi, const char* name) {
-  if (!(value > 0 && value <= hi))
-    throw InvalidArgument(
-        name, "must be in (0, " + num(hi) + "], got " + num(value));
-}
 
 Vec3f any_perpendicular(const Vec3f& t) {
   const Vec3f axis = std::abs(t.x()) < 0.6f   ? Vec3f::UnitX()
@@ -303,26 +280,10 @@ void resolve_collisions(const HeadModel& head, float margin, std::span<Vec3f> pt
 
 // --- styles and options ---------------------------------------------------------
 
-std::string_view hair_style_name(HairStyle style) {
-  switch (style) {
-    case HairStyle::kStraight:
-      return "straight";
-    case HairStyle::kWavy:
-      return "wavy";
-    case HairStyle::kCurly:
-      return "curly";
-    case HairStyle::kLong:
-      return "long";
-    case HairStyle::kShort:
-      return "short";
-  }
-  return "straight";
-}
+std::string_view hair_style_name(HairStyle style) { return enum_name(style); }
 
 std::optional<HairStyle> parse_hair_style(std::string_view name) {
-  for (HairStyle s : kStyles)
-    if (hair_style_name(s) == name) return s;
-  return std::nullopt;
+  return parse_enum<HairStyle>(name);
 }
 
 std::span<const HairStyle> all_hair_styles() {
@@ -379,33 +340,13 @@ StyleParameters HairstyleOptions::style_parameters() const {
 }
 
 void HairstyleOptions::validate() const {
-  if (count < 1 || count > kMaxCount)
-    throw InvalidArgument("count", range_text(1, double(kMaxCount), double(count)));
-  if (points_per_strand < 2 || points_per_strand > kMaxPoints)
-    throw InvalidArgument("points_per_strand",
-                          range_text(2, double(kMaxPoints), double(points_per_strand)));
+  validate_fields(*this, "hairstyle");
   if (count * points_per_strand > kMaxTotalPoints)
-    throw InvalidArgument("count", "count * points_per_strand must be at most " +
-                                       std::to_string(kMaxTotalPoints) + ", got " +
-                                       std::to_string(count * points_per_strand));
-  const StyleParameters p = style_parameters();
-  check_positive(p.length, 1000, "length");
-  check_range(p.gravity, 0, 1, "gravity");
-  check_range(p.wave_amplitude, 0, 20, "wave_amplitude");
-  check_range(p.wave_length, 0.1, 1000, "wave_length");
-  check_range(p.curl_radius, 0, 10, "curl_radius");
-  check_range(p.curl_frequency, 0, 100, "curl_frequency");
-  check_range(p.frizz, 0, 5, "frizz");
-  check_range(p.clumping, 0, 1, "clumping");
-  check_range(length_variation, 0, 0.95, "length_variation");
-  if (num_clumps < 1 || num_clumps > 100'000)
-    throw InvalidArgument("num_clumps", range_text(1, 100'000, double(num_clumps)));
-  check_range(head_margin, 0, 5, "head_margin");
-  check_range(root_tilt, 0, 10, "root_tilt");
-  check_positive(thickness, 1, "thickness");
-  if (color)
-    for (int c = 0; c < 3; ++c) check_range((*color)[c], 0, 1, "color");
-  check_range(color_variation, 0, 1, "color_variation");
+    throw InvalidArgument("hairstyle.count",
+                          "times points_per_strand must be at most " +
+                              std::to_string(kMaxTotalPoints) + ", got " +
+                              std::to_string(count * points_per_strand),
+                          InvalidArgument::kSentence);
 }
 
 // --- generation -----------------------------------------------------------------

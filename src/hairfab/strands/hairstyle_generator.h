@@ -30,27 +30,40 @@
 //     segment stays within about 1.5 times its styled length plus
 //     head_margin (no jumps across the head).
 // Units are centimetres and the head convention is that of
-// geometry/parametric_head.h (+y up, +z front).
+// spatial/parametric_head.h (+y up, +z front).
 //
 // Determinism: strand s draws from Rng::for_item(seed, s) and guide c from
 // its own stream, so the output is bit-identical for a seed whatever the
 // thread count.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <span>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "hairfab/core/strands.h"
 #include "hairfab/core/trimesh.h"
 #include "hairfab/spatial/mesh_head.h"
 #include "hairfab/spatial/parametric_head.h"
+#include "hairfab/util/fields.h"
 
 namespace hairfab {
 
 enum class HairStyle { kStraight, kWavy, kCurly, kLong, kShort };
+
+template <>
+struct EnumNames<HairStyle> {
+  static constexpr std::array<std::pair<HairStyle, std::string_view>, 5> kNames{
+      {{HairStyle::kStraight, "straight"},
+       {HairStyle::kWavy, "wavy"},
+       {HairStyle::kCurly, "curly"},
+       {HairStyle::kLong, "long"},
+       {HairStyle::kShort, "short"}}};
+};
 
 // "straight", "wavy", "curly", "long", "short".
 std::string_view hair_style_name(HairStyle style);
@@ -77,37 +90,122 @@ struct StyleParameters {
 StyleParameters style_preset(HairStyle style);
 
 struct HairstyleOptions {
-  HairStyle style = HairStyle::kStraight;  // preset for the unset style fields below
-  std::size_t count = 10000;               // number of strands, [1, 2'000'000]
-  // Points per strand, [2, 10'000]; count * points_per_strand <= 50'000'000.
+  HairStyle style = HairStyle::kStraight;
+  std::size_t count = 10000;
   std::size_t points_per_strand = 64;
-  std::uint64_t seed = 1;  // same seed -> bit-identical output
+  std::uint64_t seed = 1;
 
   // Style fields; unset ones take the style's preset (style_preset).
-  std::optional<float> length;          // strand centreline length, cm, (0, 1000]
-  std::optional<float> gravity;         // [0, 1]
-  std::optional<float> wave_amplitude;  // cm, [0, 20]
-  std::optional<float> wave_length;     // cm, [0.1, 1000]
-  std::optional<float> curl_radius;     // cm, [0, 10]
-  std::optional<float> curl_frequency;  // turns per 10 cm, [0, 100]
-  std::optional<float> frizz;           // cm, [0, 5]
-  std::optional<float> clumping;        // [0, 1]
+  std::optional<float> length;
+  std::optional<float> gravity;
+  std::optional<float> wave_amplitude;
+  std::optional<float> wave_length;
+  std::optional<float> curl_radius;
+  std::optional<float> curl_frequency;
+  std::optional<float> frizz;
+  std::optional<float> clumping;
 
-  float length_variation = 0.15f;  // strand lengths uniform in length * (1 -+ v), [0, 0.95]
-  std::size_t num_clumps = 300;    // clump guide strands (at most count), [1, 100'000]
-  float head_margin = 0.1f;        // clearance of non-root points from the head, cm, [0, 5]
-  // Tangent/normal ratio of the initial direction (combing back), [0, 10].
+  float length_variation = 0.15f;
+  std::size_t num_clumps = 300;
+  float head_margin = 0.1f;
   float root_tilt = 2.5f;
-  float thickness = 0.008f;  // fibre diameter written to Strands::thickness, cm, (0, 1]
-  // Linear RGB in [0, 1] written to Strands::colors (a medium brown);
+  float thickness = 0.008f;
   // nullopt: no colors.
   std::optional<Vec3f> color = Vec3f(0.13f, 0.055f, 0.018f);
-  float color_variation = 0.15f;  // per-strand relative brightness variation, [0, 1]
+  float color_variation = 0.15f;
+
+  template <class Self, class V>
+  static void fields(Self& s, V& v) {
+    v("style", s.style, {.help = "preset for the style fields that are not set", .flag = "style"});
+    v("count", s.count, {.min = 1, .max = 2e6, .help = "Number of strands", .flag = "count"});
+    v("points_per_strand", s.points_per_strand,
+      {.min = 2,
+       .max = 1e4,
+       .help = "Points per strand (count x points at most 5e7)",
+       .flag = "points"});
+    v("seed", s.seed, {.help = "Random seed (same seed, same hair)", .flag = "seed"});
+    v("length", s.length,
+      {.min = 0,
+       .max = 1000,
+       .min_exclusive = true,
+       .unit = "cm",
+       .help = "Strand centreline length; auto: the style's",
+       .flag = "length"});
+    v("gravity", s.gravity,
+      {.min = 0,
+       .max = 1,
+       .help = "0: strands follow the scalp normal, 1: full droop; auto: the style's",
+       .flag = "gravity"});
+    v("wave_amplitude", s.wave_amplitude,
+      {.min = 0,
+       .max = 20,
+       .unit = "cm",
+       .help = "Wave amplitude; auto: the style's",
+       .flag = "wave-amplitude"});
+    v("wave_length", s.wave_length,
+      {.min = 0.1,
+       .max = 1000,
+       .unit = "cm",
+       .help = "Wave period along the strand; auto: the style's",
+       .flag = "wave-length"});
+    v("curl_radius", s.curl_radius,
+      {.min = 0,
+       .max = 10,
+       .unit = "cm",
+       .help = "Curl (helix) radius; auto: the style's",
+       .flag = "curl-radius"});
+    v("curl_frequency", s.curl_frequency,
+      {.min = 0,
+       .max = 100,
+       .help = "Curl turns per 10 cm of strand; auto: the style's",
+       .flag = "curl-frequency"});
+    v("frizz", s.frizz,
+      {.min = 0,
+       .max = 5,
+       .unit = "cm",
+       .help = "RMS per-point jitter; auto: the style's",
+       .flag = "frizz"});
+    v("clumping", s.clumping,
+      {.min = 0,
+       .max = 1,
+       .help = "Pull towards the clump guide strands at the tip; auto: the style's",
+       .flag = "clumping"});
+    v("length_variation", s.length_variation,
+      {.min = 0,
+       .max = 0.95,
+       .help = "Relative length spread: lengths uniform in length * (1 -+ v)",
+       .flag = "length-variation"});
+    v("num_clumps", s.num_clumps,
+      {.min = 1,
+       .max = 1e5,
+       .help = "Number of clump guide strands (at most count)",
+       .flag = "clumps"});
+    v("head_margin", s.head_margin,
+      {.min = 0, .max = 5, .unit = "cm", .help = "clearance of non-root points from the head"});
+    v("root_tilt", s.root_tilt,
+      {.min = 0,
+       .max = 10,
+       .help = "tangent/normal ratio of the initial direction (combing back)"});
+    v("thickness", s.thickness,
+      {.min = 0,
+       .max = 1,
+       .min_exclusive = true,
+       .unit = "cm",
+       .help = "Fibre diameter written to the strands",
+       .flag = "thickness"});
+    v("color", s.color,
+      {.min = 0,
+       .max = 1,
+       .help = "linear RGB written to the strands (a medium brown); auto: no colors"});
+    v("color_variation", s.color_variation,
+      {.min = 0, .max = 1, .help = "per-strand relative brightness variation"});
+  }
 
   // The style parameters in force: the preset of `style` overridden by the
   // fields that are set.
   StyleParameters style_parameters() const;
-  // Throws InvalidArgument naming the field and the allowed range.
+  // The ranges above and count * points_per_strand <= 50'000'000; throws
+  // InvalidArgument naming the field and the allowed range.
   void validate() const;
 };
 

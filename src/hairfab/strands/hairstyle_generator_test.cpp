@@ -246,7 +246,7 @@ TEST(HairstyleGenerator, RejectsBadOptions) {
       generate_hairstyle(o, head());
       ADD_FAILURE() << field << " accepted";
     } catch (const InvalidArgument& e) {
-      EXPECT_EQ(e.option(), field) << e.what();
+      EXPECT_EQ(e.option(), "hairstyle." + field) << e.what();
     }
   };
   const HairstyleOptions good = small(HairStyle::kStraight, 10, 4);

@@ -6,6 +6,7 @@
 #include <type_traits>
 
 #include "hairfab/util/error.h"
+#include "hairfab/util/options.h"
 #include "hairfab/util/parallel.h"
 
 namespace hairfab {
@@ -129,12 +130,7 @@ PenetrationReport run(S& strands, const MeshDistance& head, const PenetrationOpt
 }  // namespace
 
 void PenetrationOptions::validate() const {
-  if (!(margin >= 0) || !std::isfinite(margin))
-    throw InvalidArgument("margin", "must be finite and >= 0");
-  if (!(strand_fraction >= 0 && strand_fraction < 1))
-    throw InvalidArgument("strand_fraction", "must be in [0, 1)");
-  if (max_iterations < 1 || max_iterations > 100)
-    throw InvalidArgument("max_iterations", "must be in [1, 100]");
+  validate_fields(*this, "penetration");
 }
 
 PenetrationReport find_penetrations(const Strands& strands, const MeshDistance& head,

@@ -15,16 +15,33 @@
 
 #include "hairfab/core/strands.h"
 #include "hairfab/spatial/mesh_distance.h"
+#include "hairfab/util/fields.h"
 
 namespace hairfab {
 
 struct PenetrationOptions {
-  float margin = 0;  // clearance in mesh units, >= 0: closer points count (and are pushed to it)
-  bool skip_root = true;       // ignore the first point of each strand (roots sit on the scalp)
-  double strand_fraction = 0;  // a strand is affected when more than this share of its tested
-                               // points penetrate, in [0, 1)
-  int max_iterations = 8;      // push-out: re-test and push again at most this often, in [1, 100]
+  float margin = 0;
+  bool skip_root = true;
+  double strand_fraction = 0;
+  int max_iterations = 8;
 
+  template <class Self, class V>
+  static void fields(Self& s, V& v) {
+    v("margin", s.margin,
+      {.min = 0,
+       .help = "clearance in mesh units: closer points count (and are pushed to it)",
+       .flag = "margin"});
+    v("skip_root", s.skip_root,
+      {.help = "ignore the first point of each strand (roots sit on the scalp)",
+       .flag = "include-roots"});
+    v("strand_fraction", s.strand_fraction,
+      {.min = 0,
+       .max = 1,
+       .max_exclusive = true,
+       .help = "a strand is affected when more than this share of its tested points penetrate"});
+    v("max_iterations", s.max_iterations,
+      {.min = 1, .max = 100, .help = "push-out: re-test and push again at most this often"});
+  }
   void validate() const;
 };
 

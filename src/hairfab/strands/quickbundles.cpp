@@ -1,13 +1,13 @@
 #include "hairfab/strands/quickbundles.h"
 
+#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
 
-#include <Eigen/Core>
-
 #include "hairfab/util/error.h"
+#include "hairfab/util/options.h"
 
 namespace hairfab {
 namespace {
@@ -108,21 +108,11 @@ QuickBundlesResult run_quickbundles(const std::vector<Vec3f>& features, std::siz
 }  // namespace
 
 void QuickBundlesOptions::validate() const {
-  if (num_feature_points < 2)
-    throw InvalidArgument("num_feature_points", "must be >= 2, got " +
-                                                    std::to_string(num_feature_points));
-  if (!std::isfinite(threshold) || !(threshold > 0))
-    throw InvalidArgument("threshold", "must be finite and > 0, got " + std::to_string(threshold));
+  validate_fields(*this, "quickbundles");
 }
 
 void QuickBundlesCountOptions::validate() const {
-  if (num_feature_points < 2)
-    throw InvalidArgument("num_feature_points", "must be >= 2, got " +
-                                                    std::to_string(num_feature_points));
-  if (sample_size < 1) throw InvalidArgument("sample_size", "must be >= 1");
-  if (!std::isfinite(tolerance) || tolerance < 0)
-    throw InvalidArgument("tolerance", "must be finite and >= 0, got " + std::to_string(tolerance));
-  if (max_iterations < 1) throw InvalidArgument("max_iterations", "must be >= 1");
+  validate_fields(*this, "quickbundles_count");
 }
 
 std::vector<Vec3f> quickbundles_features(const Strands& strands, std::size_t num_feature_points) {

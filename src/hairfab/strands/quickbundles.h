@@ -29,25 +29,38 @@
 #include <vector>
 
 #include "hairfab/core/strands.h"
+#include "hairfab/util/fields.h"
 
 namespace hairfab {
 
 struct QuickBundlesOptions {
-  // K, feature points per strand, uniformly spaced by arc length, >= 2.
-  // Chen et al. use K = 5.
+  // K, feature points per strand, uniformly spaced by arc length.
   std::size_t num_feature_points = 5;
-  // theta, MDF distance threshold in strand units (Strands::unit), finite and
-  // > 0: a strand farther than theta from every centroid opens a new cluster.
-  // Pick it relative to the hairstyle's scale; quickbundles_with_count finds
-  // it from a target cluster count instead.
+  // theta, MDF distance threshold in strand units (Strands::unit): a strand
+  // farther than theta from every centroid opens a new cluster. Pick it
+  // relative to the hairstyle's scale; quickbundles_with_count finds it from
+  // a target cluster count instead.
   double threshold = 1.0;
-  // Optional cap on the number of clusters; 0 = no cap (classic QuickBundles).
-  // Once the cap is reached, a strand farther than theta from every centroid
-  // joins the nearest cluster instead of opening a new one. Chen et al.'s
-  // cutoff is C = 400 (for hairstyles of ~10k strands).
+  // Optional cap on the number of clusters; 0 = no cap (classic
+  // QuickBundles). Once the cap is reached, a strand farther than theta from
+  // every centroid joins the nearest cluster instead of opening a new one.
   std::size_t max_clusters = 0;
 
-  // Throws InvalidArgument naming the offending field.
+  template <class Self, class V>
+  static void fields(Self& s, V& v) {
+    v("num_feature_points", s.num_feature_points,
+      {.min = 2,
+       .help = "K, feature points per strand (uniform by arc length)",
+       .ref = "Chen et al. sec. 4.1: K = 5"});
+    v("threshold", s.threshold,
+      {.min = 0,
+       .min_exclusive = true,
+       .help = "theta, MDF distance threshold in the strands' unit",
+       .ref = "Garyfallidis et al. 2012"});
+    v("max_clusters", s.max_clusters,
+      {.help = "cap on the number of clusters, 0 = none (Chen et al.'s cutoff is C = 400 for ~10k "
+               "strands)"});
+  }
   void validate() const;
 };
 
@@ -76,14 +89,23 @@ QuickBundlesResult quickbundles(const Strands& strands, const QuickBundlesOption
 struct QuickBundlesCountOptions {
   std::size_t num_feature_points = 5;  // K, as in QuickBundlesOptions
   // Strands used for the coarse bisection of theta: every (#S / n)-th strand
-  // with n = max(sample_size, 10 * target) (all strands when #S <= n); >= 1.
+  // with n = max(sample_size, 10 * target) (all strands when #S <= n).
   std::size_t sample_size = 2000;
-  // Accepted relative deviation of the cluster count from the target, >= 0:
-  // the search stops once |#C - target| <= max(1, ceil(tolerance * target)).
+  // Accepted relative deviation of the cluster count from the target: the
+  // search stops once |#C - target| <= max(1, ceil(tolerance * target)).
   double tolerance = 0.1;
-  // Bisection steps per phase (coarse on the sample, then on all strands), >= 1.
+  // Bisection steps per phase (coarse on the sample, then on all strands).
   std::size_t max_iterations = 30;
 
+  template <class Self, class V>
+  static void fields(Self& s, V& v) {
+    v("num_feature_points", s.num_feature_points,
+      {.min = 2, .help = "K, feature points per strand", .ref = "Chen et al. sec. 4.1: K = 5"});
+    v("sample_size", s.sample_size, {.min = 1, .help = "strands of the coarse bisection of theta"});
+    v("tolerance", s.tolerance,
+      {.min = 0, .help = "accepted relative deviation of the cluster count"});
+    v("max_iterations", s.max_iterations, {.min = 1, .help = "bisection steps per phase"});
+  }
   void validate() const;
 };
 

@@ -203,14 +203,14 @@ TEST(QuickBundlesTest, BadOptionsThrowNamingTheField) {
   };
   QuickBundlesOptions o;
   o.num_feature_points = 1;
-  EXPECT_EQ(field(o), "num_feature_points");
+  EXPECT_EQ(field(o), "quickbundles.num_feature_points");
   o = {};
   o.threshold = 0;
-  EXPECT_EQ(field(o), "threshold");
+  EXPECT_EQ(field(o), "quickbundles.threshold");
   o.threshold = -1;
-  EXPECT_EQ(field(o), "threshold");
+  EXPECT_EQ(field(o), "quickbundles.threshold");
   o.threshold = std::numeric_limits<double>::infinity();
-  EXPECT_EQ(field(o), "threshold");
+  EXPECT_EQ(field(o), "quickbundles.threshold");
 
   QuickBundlesCountOptions c;
   EXPECT_THROW(quickbundles_with_count(s, 0, c), InvalidArgument);

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "hairfab/util/error.h"
+#include "hairfab/util/options.h"
 #include "hairfab/util/parallel.h"
 
 namespace hairfab {
@@ -169,18 +170,19 @@ T lerp(const T& a, const T& b, double u) {
 }  // namespace
 
 void ResampleOptions::validate() const {
-  if (max_points_per_strand < 2 || max_points_per_strand > (std::size_t(1) << 24))
-    throw InvalidArgument("max_points_per_strand", "must be in [2, 16777216]");
-  if (max_total_points < 1) throw InvalidArgument("max_total_points", "must be >= 1");
-  if (mode == ResampleMode::kSegmentLength) {
-    if (!(segment_length > 0) || !std::isfinite(segment_length))
-      throw InvalidArgument("segment_length", "must be a finite number > 0");
-    if (min_segments < 1 || min_segments >= max_points_per_strand)
-      throw InvalidArgument("min_segments", "must be in [1, max_points_per_strand - 1]");
-  } else if (num_points < 2 || num_points > max_points_per_strand) {
-    throw InvalidArgument("num_points", "must be in [2, max_points_per_strand (" +
-                                            std::to_string(max_points_per_strand) + ")]");
-  }
+  validate_fields(*this, "resample");
+  if (mode == ResampleMode::kSegmentLength && min_segments >= max_points_per_strand)
+    throw InvalidArgument("resample.min_segments",
+                          "must be below max_points_per_strand (" +
+                              std::to_string(max_points_per_strand) + "), got " +
+                              std::to_string(min_segments),
+                          InvalidArgument::kSentence);
+  if (mode == ResampleMode::kPointCount && num_points > max_points_per_strand)
+    throw InvalidArgument("resample.num_points",
+                          "must be at most max_points_per_strand (" +
+                              std::to_string(max_points_per_strand) + "), got " +
+                              std::to_string(num_points),
+                          InvalidArgument::kSentence);
 }
 
 Strands resample(const Strands& in, const ResampleOptions& opt) {
@@ -213,9 +215,11 @@ Strands resample(const Strands& in, const ResampleOptions& opt) {
   for (std::size_t s = 0; s < ns; ++s) {
     total += segs[s] ? segs[s] + 1 : in.strand_size(s);
     if (total > std::numeric_limits<std::uint32_t>::max() || total > opt.max_total_points)
-      throw InvalidArgument(opt.mode == ResampleMode::kPointCount ? "num_points" : "segment_length",
-                            "the result would exceed max_total_points (" +
-                                std::to_string(opt.max_total_points) + ") points");
+      throw InvalidArgument(
+          opt.mode == ResampleMode::kPointCount ? "resample.num_points" : "resample.segment_length",
+          "would give more than max_total_points (" + std::to_string(opt.max_total_points) +
+              ") points",
+          InvalidArgument::kSentence);
     out.offsets[s + 1] = static_cast<std::uint32_t>(total);
   }
   out.points.resize(total);

@@ -14,24 +14,62 @@
 // non-finite points are copied unchanged.
 #pragma once
 
+#include <array>
 #include <cstddef>
+#include <string_view>
+#include <utility>
 
 #include "hairfab/core/strands.h"
+#include "hairfab/util/fields.h"
 
 namespace hairfab {
 
 enum class ResampleMode { kSegmentLength, kPointCount };
 enum class ResampleSpacing { kArcLength, kChord };
 
-struct ResampleOptions {
-  ResampleMode mode = ResampleMode::kSegmentLength;  // what the target below is
-  double segment_length = 0.1;   // kSegmentLength: target segment length in strand units, > 0
-  std::size_t min_segments = 1;  // kSegmentLength: at least this many segments per strand, >= 1
-  std::size_t num_points = 32;   // kPointCount: points per strand, in [2, max_points_per_strand]
-  ResampleSpacing spacing = ResampleSpacing::kArcLength;  // where the new points go
-  std::size_t max_points_per_strand = 100000;             // cap bounding memory, in [2, 2^24]
-  std::size_t max_total_points = 200000000;  // the result may not exceed this (memory), >= 1
+template <>
+struct EnumNames<ResampleMode> {
+  static constexpr std::array<std::pair<ResampleMode, std::string_view>, 2> kNames{
+      {{ResampleMode::kSegmentLength, "segment_length"},
+       {ResampleMode::kPointCount, "point_count"}}};
+};
+template <>
+struct EnumNames<ResampleSpacing> {
+  static constexpr std::array<std::pair<ResampleSpacing, std::string_view>, 2> kNames{
+      {{ResampleSpacing::kArcLength, "arc_length"}, {ResampleSpacing::kChord, "chord"}}};
+};
 
+struct ResampleOptions {
+  ResampleMode mode = ResampleMode::kSegmentLength;
+  double segment_length = 0.1;
+  std::size_t min_segments = 1;
+  std::size_t num_points = 32;
+  ResampleSpacing spacing = ResampleSpacing::kArcLength;
+  std::size_t max_points_per_strand = 100000;
+  std::size_t max_total_points = 200000000;
+
+  template <class Self, class V>
+  static void fields(Self& s, V& v) {
+    v("mode", s.mode, {.help = "what the target is: a segment length or a point count per strand"});
+    v("segment_length", s.segment_length,
+      {.min = 0,
+       .min_exclusive = true,
+       .help = "target segment length in the strands' unit",
+       .flag = "segment-length"});
+    v("min_segments", s.min_segments,
+      {.min = 1,
+       .help = "with a segment length: at least this many segments per strand",
+       .flag = "min-segments"});
+    v("num_points", s.num_points,
+      {.min = 2, .help = "with a point count: points per strand", .flag = "points"});
+    v("spacing", s.spacing, {.help = "where the new points go: equal arc length or equal chords"});
+    v("max_points_per_strand", s.max_points_per_strand,
+      {.min = 2, .max = 16777216, .help = "cap on the points of one strand (bounds memory)"});
+    v("max_total_points", s.max_total_points,
+      {.min = 1, .help = "the result may not exceed this many points (bounds memory)"});
+  }
+  // The ranges above, and min_segments < max_points_per_strand (segment
+  // length) or num_points <= max_points_per_strand (point count).
   void validate() const;
 };
 

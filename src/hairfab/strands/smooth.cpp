@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "hairfab/util/error.h"
+#include "hairfab/util/options.h"
 #include "hairfab/util/parallel.h"
 
 namespace hairfab {
@@ -73,15 +74,11 @@ void gaussian_pass(std::vector<Vec3d>& p, std::vector<Vec3d>& tmp, double sigma,
 }  // namespace
 
 void SmoothOptions::validate() const {
-  if (iterations < 0 || iterations > 10000)
-    throw InvalidArgument("iterations", "must be in [0, 10000]");
-  if (method == SmoothMethod::kLaplacian && (!(strength > 0) || strength > 1))
-    throw InvalidArgument("strength", "must be in (0, 1]");
-  if (method == SmoothMethod::kGaussian && (!(sigma >= 0) || !std::isfinite(sigma)))
-    throw InvalidArgument("sigma", "must be finite and >= 0 (0 = automatic)");
+  validate_fields(*this, "smooth");
   if (fix_tip && preserve_segment_lengths)
-    throw InvalidArgument("preserve_segment_lengths",
-                          "cannot be combined with fix_tip (restoring lengths moves the tip)");
+    throw InvalidArgument("smooth.preserve_segment_lengths",
+                          "cannot be combined with fix_tip (restoring lengths moves the tip)",
+                          InvalidArgument::kSentence);
 }
 
 Strands smooth_strands(const Strands& in, const SmoothOptions& opt) {

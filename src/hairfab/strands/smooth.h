@@ -17,21 +17,55 @@
 // segment's original length along its smoothed direction, from the root out.
 #pragma once
 
+#include <array>
+#include <string_view>
+#include <utility>
+
 #include "hairfab/core/strands.h"
+#include "hairfab/util/fields.h"
 
 namespace hairfab {
 
 enum class SmoothMethod { kLaplacian, kGaussian };
 
-struct SmoothOptions {
-  SmoothMethod method = SmoothMethod::kLaplacian;  // which filter
-  int iterations = 10;                             // number of passes, in [0, 10000]
-  double strength = 0.5;                           // kLaplacian: step size lambda, in (0, 1]
-  double sigma = 0;  // kGaussian: std dev in strand units; 0 = 2x each strand's mean segment length
-  bool fix_tip = false;  // keep the last point of each strand fixed too
-  bool preserve_segment_lengths =
-      false;  // restore original segment lengths (moves the tip; not with fix_tip)
+template <>
+struct EnumNames<SmoothMethod> {
+  static constexpr std::array<std::pair<SmoothMethod, std::string_view>, 2> kNames{
+      {{SmoothMethod::kLaplacian, "laplacian"}, {SmoothMethod::kGaussian, "gaussian"}}};
+};
 
+struct SmoothOptions {
+  SmoothMethod method = SmoothMethod::kLaplacian;
+  int iterations = 10;
+  double strength = 0.5;
+  double sigma = 0;
+  bool fix_tip = false;
+  bool preserve_segment_lengths = false;
+
+  template <class Self, class V>
+  static void fields(Self& s, V& v) {
+    v("method", s.method, {.help = "which filter", .flag = "method"});
+    v("iterations", s.iterations,
+      {.min = 0, .max = 10000, .help = "number of passes", .flag = "iterations"});
+    v("strength", s.strength,
+      {.min = 0,
+       .max = 1,
+       .min_exclusive = true,
+       .help = "laplacian: step size lambda",
+       .ref = "Taubin 1995, the lambda step",
+       .flag = "strength"});
+    v("sigma", s.sigma,
+      {.min = 0,
+       .help =
+           "gaussian: std dev in the strands' unit; 0 = twice each strand's mean segment length",
+       .flag = "sigma"});
+    v("fix_tip", s.fix_tip,
+      {.help = "keep the last point of each strand fixed too", .flag = "fix-tip"});
+    v("preserve_segment_lengths", s.preserve_segment_lengths,
+      {.help = "restore the original segment lengths after smoothing (moves the tip)",
+       .flag = "preserve-lengths"});
+  }
+  // The ranges above; preserve_segment_lengths excludes fix_tip.
   void validate() const;
 };
 

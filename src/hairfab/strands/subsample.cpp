@@ -8,6 +8,7 @@
 
 #include "hairfab/spatial/point_index.h"
 #include "hairfab/util/error.h"
+#include "hairfab/util/options.h"
 #include "hairfab/util/parallel.h"
 #include "hairfab/util/rng.h"
 
@@ -136,12 +137,7 @@ std::vector<std::uint32_t> sample_elimination(const std::vector<Vec3f>& p, std::
 
 }  // namespace
 
-void SubsampleOptions::validate() const {
-  if (method != SubsampleMethod::kEveryKth && count == 0 && (!(fraction > 0) || fraction > 1))
-    throw InvalidArgument("fraction", "must be in (0, 1] (or give a count)");
-  if (method == SubsampleMethod::kEveryKth && every < 1)
-    throw InvalidArgument("every", "must be >= 1");
-}
+void SubsampleOptions::validate() const { validate_fields(*this, "subsample"); }
 
 std::vector<std::uint32_t> subsample_indices(const Strands& strands, const SubsampleOptions& opt) {
   opt.validate();

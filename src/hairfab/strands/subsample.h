@@ -14,24 +14,55 @@
 // 0, k, 2k, ... All methods keep the original strand order.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <span>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include "hairfab/core/strands.h"
+#include "hairfab/util/fields.h"
 
 namespace hairfab {
 
 enum class SubsampleMethod { kSpread, kRandom, kEveryKth };
 
-struct SubsampleOptions {
-  SubsampleMethod method = SubsampleMethod::kSpread;  // how strands are chosen
-  std::size_t count = 0;   // kSpread/kRandom: strands to keep (clamped to #S); 0 = use fraction
-  double fraction = 0.1;   // kSpread/kRandom: share to keep when count is 0, in (0, 1]
-  std::size_t every = 2;   // kEveryKth: keep every k-th strand, k >= 1
-  std::uint64_t seed = 1;  // random choices (start point, tie breaks, kRandom)
+template <>
+struct EnumNames<SubsampleMethod> {
+  static constexpr std::array<std::pair<SubsampleMethod, std::string_view>, 3> kNames{
+      {{SubsampleMethod::kSpread, "spread"},
+       {SubsampleMethod::kRandom, "random"},
+       {SubsampleMethod::kEveryKth, "every"}}};
+};
 
+struct SubsampleOptions {
+  SubsampleMethod method = SubsampleMethod::kSpread;
+  std::size_t count = 0;
+  double fraction = 0.1;
+  std::size_t every = 2;
+  std::uint64_t seed = 1;
+
+  template <class Self, class V>
+  static void fields(Self& s, V& v) {
+    v("method", s.method,
+      {.help = "spread: roots evenly over the scalp (Yuksel 2015 sample elimination); random; "
+               "every k-th",
+       .flag = "method"});
+    v("count", s.count,
+      {.min = 0,
+       .help = "spread/random: strands to keep (at most all); 0 = use fraction",
+       .flag = "count"});
+    v("fraction", s.fraction,
+      {.min = 0,
+       .max = 1,
+       .min_exclusive = true,
+       .help = "spread/random: share of strands to keep when count is 0",
+       .flag = "fraction"});
+    v("every", s.every, {.min = 1, .help = "every: keep strands 0, k, 2k, ...", .flag = "every"});
+    v("seed", s.seed, {.help = "random choices (start point, tie breaks, random)", .flag = "seed"});
+  }
   void validate() const;
 };
 

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "hairfab/util/error.h"
+#include "hairfab/util/options.h"
 #include "hairfab/util/parallel.h"
 
 namespace hairfab {
@@ -21,15 +22,15 @@ void check_affine(const Eigen::Matrix4d& m) {
 }  // namespace
 
 void TransformOptions::validate() const {
-  if (!std::isfinite(scale) || scale == 0)
-    throw InvalidArgument("scale", "must be finite and != 0");
-  if (!scale_xyz.allFinite() || (scale_xyz.array() == 0).any())
-    throw InvalidArgument("scale_xyz", "each factor must be finite and != 0");
-  if (!euler_degrees.allFinite()) throw InvalidArgument("euler_degrees", "must be finite");
-  if (!std::isfinite(rotate_degrees)) throw InvalidArgument("rotate_degrees", "must be finite");
-  if (rotate_degrees != 0 && (!rotate_axis.allFinite() || !(rotate_axis.norm() > 0)))
-    throw InvalidArgument("rotate_axis", "must be a finite nonzero vector");
-  if (!translate.allFinite()) throw InvalidArgument("translate", "must be finite");
+  validate_fields(*this, "transform");
+  if (scale == 0)
+    throw InvalidArgument("transform.scale", "must not be 0", InvalidArgument::kSentence);
+  if ((scale_xyz.array() == 0).any())
+    throw InvalidArgument("transform.scale_xyz", "must have no zero factor",
+                          InvalidArgument::kSentence);
+  if (rotate_degrees != 0 && !(rotate_axis.norm() > 0))
+    throw InvalidArgument("transform.rotate_axis", "must be a non-zero vector",
+                          InvalidArgument::kSentence);
   if (matrix) check_affine(*matrix);
 }
 

@@ -12,19 +12,38 @@
 #include <span>
 
 #include "hairfab/core/strands.h"
+#include "hairfab/util/fields.h"
 
 namespace hairfab {
 
 struct TransformOptions {
-  double scale = 1.0;                                   // uniform scale factor, finite and != 0
-  Eigen::Vector3d scale_xyz = Eigen::Vector3d::Ones();  // per-axis scale (times `scale`), each != 0
-  Eigen::Vector3d euler_degrees =
-      Eigen::Vector3d::Zero();  // about fixed X, then Y, then Z: R = Rz Ry Rx
-  Eigen::Vector3d rotate_axis = Eigen::Vector3d::UnitZ();  // axis-angle axis (any length > 0)
-  double rotate_degrees = 0;                               // axis-angle angle, applied after Euler
-  Eigen::Vector3d translate = Eigen::Vector3d::Zero();     // added after scaling and rotation
-  std::optional<Eigen::Matrix4d> matrix = std::nullopt;    // affine matrix applied last
+  double scale = 1.0;
+  Eigen::Vector3d scale_xyz = Eigen::Vector3d::Ones();
+  Eigen::Vector3d euler_degrees = Eigen::Vector3d::Zero();
+  Eigen::Vector3d rotate_axis = Eigen::Vector3d::UnitZ();
+  double rotate_degrees = 0;
+  Eigen::Vector3d translate = Eigen::Vector3d::Zero();
+  // Affine matrix applied last (not a declared field: a 4x4 matrix is given
+  // whole, matrix_from_row_major; the CLI's --matrix).
+  std::optional<Eigen::Matrix4d> matrix = std::nullopt;
 
+  template <class Self, class V>
+  static void fields(Self& s, V& v) {
+    v("scale", s.scale, {.help = "uniform scale factor, != 0"});
+    v("scale_xyz", s.scale_xyz, {.help = "per-axis scale (times scale), each != 0"});
+    v("euler_degrees", s.euler_degrees,
+      {.unit = "deg",
+       .help = "rotation about fixed X, then Y, then Z: R = Rz Ry Rx",
+       .flag = "euler"});
+    v("rotate_axis", s.rotate_axis, {.help = "axis-angle axis (any length > 0)"});
+    v("rotate_degrees", s.rotate_degrees,
+      {.unit = "deg", .help = "axis-angle angle, applied after the Euler angles"});
+    v("translate", s.translate,
+      {.help = "offset in the strands' unit, added after scaling and rotation",
+       .flag = "translate"});
+  }
+  // The fields finite, scale and every scale_xyz factor != 0, rotate_axis
+  // non-zero when rotate_degrees is, matrix affine.
   void validate() const;
 };
 

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "hairfab/util/error.h"
+#include "hairfab/util/options.h"
 #include "hairfab/util/parallel.h"
 
 namespace hairfab {
@@ -64,19 +65,26 @@ Vec3d any_perpendicular(const Vec3d& t) {
 }  // namespace
 
 void TubifyOptions::validate() const {
-  if (sides < 3 || sides > 256) throw InvalidArgument("sides", "must be in [3, 256]");
-  if (!(radius >= 0) || !std::isfinite(radius))
-    throw InvalidArgument("radius", "must be finite and >= 0");
-  if (!(min_radius >= 0) || !std::isfinite(min_radius))
-    throw InvalidArgument("min_radius", "must be finite and >= 0");
-  if (max_vertices < 1) throw InvalidArgument("max_vertices", "must be >= 1");
+  validate_fields(*this, "tubify");
+}
+
+double tubify_auto_radius(const Strands& strands) {
+  Vec3d lo = Vec3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (const Vec3f& p : strands.points) {
+    if (!p.allFinite()) continue;
+    lo = lo.cwiseMin(p.cast<double>());
+    hi = hi.cwiseMax(p.cast<double>());
+  }
+  return (hi.array() >= lo.array()).all() ? kTubifyAutoRadiusFraction * (hi - lo).norm() : 0.0;
 }
 
 TriMesh tubify(const Strands& strands, const TubifyOptions& opt) {
   opt.validate();
-  const bool use_thickness = opt.radius == 0;
-  if (use_thickness && strands.thickness.size() != strands.num_points())
-    throw InvalidArgument("radius", "must be > 0 when the strands have no thickness");
+  const bool use_thickness =
+      !opt.radius && strands.thickness.size() == strands.num_points() && !strands.thickness.empty();
+  const double radius = opt.radius      ? double(*opt.radius)
+                        : use_thickness ? 0.0
+                                        : tubify_auto_radius(strands);
   const std::size_t ns = strands.num_strands(), k = static_cast<std::size_t>(opt.sides);
   const bool colors = opt.colors && strands.colors.size() == strands.num_points();
 
@@ -90,9 +98,10 @@ TriMesh tubify(const Strands& strands, const TubifyOptions& opt) {
     fbeg[s + 1] = fbeg[s] + (ok ? 2 * k * pts.size() : 0);
   }
   if (vbeg[ns] > std::numeric_limits<std::uint32_t>::max() || vbeg[ns] > opt.max_vertices)
-    throw InvalidArgument("max_vertices", "the tube mesh would have " + std::to_string(vbeg[ns]) +
-                                              " vertices, more than " +
-                                              std::to_string(opt.max_vertices));
+    throw InvalidArgument("tubify.max_vertices",
+                          "is " + std::to_string(opt.max_vertices) + ", the tube mesh would have " +
+                              std::to_string(vbeg[ns]) + " vertices",
+                          InvalidArgument::kSentence);
   TriMesh mesh;
   mesh.unit = strands.unit;
   mesh.positions.resize(vbeg[ns]);
@@ -124,7 +133,7 @@ TriMesh tubify(const Strands& strands, const TubifyOptions& opt) {
           }
           const Vec3d binormal = t[i].cross(normal);
           const std::size_t p = strands.begin(s) + i;
-          double r = use_thickness ? 0.5 * strands.thickness[p] : opt.radius;
+          double r = use_thickness ? 0.5 * strands.thickness[p] : radius;
           if (!(r >= 0) || !std::isfinite(r)) r = 0;  // bad thickness values: a degenerate ring
           r = std::max(r, double(opt.min_radius));
           const Vec3d c = pts[i].cast<double>();

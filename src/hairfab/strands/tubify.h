@@ -13,26 +13,68 @@
 // non-finite points are skipped.
 #pragma once
 
+#include <cstddef>
+#include <optional>
+
 #include "hairfab/core/strands.h"
 #include "hairfab/core/trimesh.h"
+#include "hairfab/util/fields.h"
 
 namespace hairfab {
 
-struct TubifyOptions {
-  int sides = 6;     // vertices per ring, in [3, 256]
-  float radius = 0;  // tube radius in strand units; 0 = half the per-point thickness (a diameter)
-  float min_radius = 0;    // lower bound on every ring radius in strand units, >= 0
-  bool colors = true;      // copy strand colors to the vertices when present
-  bool directions = true;  // store the unit strand tangent per vertex (TriMesh::directions)
-  std::size_t max_vertices = 100000000;  // the mesh may not exceed this (memory), >= 1
+// The tube radius of strands that carry no thickness (OBJ polylines, most
+// captures), as a fraction of the diagonal of their bounding box: 0.1%, i.e.
+// 0.3-0.5 mm for a head of hair at life size (30-50 cm diagonal), tubes
+// 0.6-1 mm across, about the 0.8 mm minimum wall of `hairfab check
+// --min-wall` at life size, where a real fibre (~0.04 mm radius) would print
+// as nothing. Relative to the size, so it holds whatever unit the file has
+// or lacks. No radius keeps the tubes of a real hairstyle apart: strands cross
+// (the README tour's 1000 curly strands come within 3e-5 mm of each other),
+// so `hairfab check` finds intersecting tubes at any radius; that is this
+// baseline's failure (Chen et al. Fig. 2b), which the printable pipeline
+// exists to fix.
+inline constexpr double kTubifyAutoRadiusFraction = 0.001;
 
+struct TubifyOptions {
+  int sides = 6;
+  // unset: half the per-point thickness (a diameter) when the strands carry
+  // one, else tubify_auto_radius.
+  std::optional<float> radius;
+  float min_radius = 0;
+  bool colors = true;
+  bool directions = true;
+  std::size_t max_vertices = 100000000;
+
+  template <class Self, class V>
+  static void fields(Self& s, V& v) {
+    v("sides", s.sides, {.min = 3, .max = 256, .help = "Vertices per ring", .flag = "sides"});
+    v("radius", s.radius,
+      {.min = 0,
+       .min_exclusive = true,
+       .help = "Tube radius in the strands' unit; auto: half the strand thickness, or 0.1% of the "
+               "bounding-box "
+               "diagonal for strands without thickness",
+       .flag = "radius"});
+    v("min_radius", s.min_radius,
+      {.min = 0,
+       .help = "Lower bound on every ring radius, in the strands' unit",
+       .flag = "min-radius"});
+    v("colors", s.colors, {.help = "copy strand colors to the vertices when present"});
+    v("directions", s.directions,
+      {.help = "store the unit strand tangent per vertex (TriMesh::directions)"});
+    v("max_vertices", s.max_vertices,
+      {.min = 1, .help = "the mesh may not exceed this many vertices (memory)"});
+  }
   void validate() const;
 };
 
+// kTubifyAutoRadiusFraction times the bounding-box diagonal of the finite
+// points (0 for none).
+double tubify_auto_radius(const Strands& strands);
+
 // Vertices are laid out strand after strand: the rings root to tip, then the
-// root cap centre, then the tip cap centre. Throws InvalidArgument("radius")
-// when radius is 0 and the strands have no thickness, and
-// InvalidArgument("max_vertices") when the mesh would exceed it.
+// root cap centre, then the tip cap centre. Throws
+// InvalidArgument("tubify.max_vertices") when the mesh would exceed it.
 TriMesh tubify(const Strands& strands, const TubifyOptions& options = {});
 
 }  // namespace hairfab

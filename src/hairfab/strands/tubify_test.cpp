@@ -92,9 +92,30 @@ TEST(TubifyTest, HairpinsAndDuplicatePointsStayFinite) {
   EXPECT_TRUE(MeshTopology(m).is_closed_2_manifold());
 }
 
+// Strands without thickness (OBJ polylines) get tubes of 0.1% of their
+// bounding-box diagonal (the README tour's `tubify few.obj`); strands with
+// thickness keep half of it; an explicit radius wins over both.
+TEST(TubifyTest, AutoRadiusWithoutThicknessIsRelativeToTheSize) {
+  Strands s = straight(5, 3.f);
+  s.add_strand(std::vector<Vec3f>{Vec3f(0, 4.3f, -0.2f), Vec3f(0, 4.3f, 3.8f)});
+  const double diagonal = Vec3f(3.f, 4.f, 4.f).norm();
+  EXPECT_NEAR(tubify_auto_radius(s), kTubifyAutoRadiusFraction * diagonal, 1e-9);
+  EXPECT_EQ(tubify_auto_radius(Strands{}), 0.0);
+  const TriMesh m = tubify(s, {.sides = 8});
+  ASSERT_EQ(m.num_vertices(), 5u * 8 + 2 + 2u * 8 + 2);
+  for (std::size_t i = 0; i < 5; ++i)
+    for (int j = 0; j < 8; ++j)
+      EXPECT_NEAR((m.positions[i * 8 + j] - s.points[i]).norm(), kTubifyAutoRadiusFraction * diagonal, 1e-6);
+  EXPECT_TRUE(MeshTopology(m).is_closed_2_manifold());
+
+  s.thickness.assign(s.num_points(), 0.2f);
+  EXPECT_NEAR((tubify(s, {.sides = 8}).positions[0] - s.points[0]).norm(), 0.1f, 1e-6);
+  EXPECT_NEAR((tubify(s, {.sides = 8, .radius = 0.3f}).positions[0] - s.points[0]).norm(), 0.3f, 1e-6);
+}
+
 TEST(TubifyTest, BadOptionsThrow) {
   const Strands s = straight(3, 1.f);  // no thickness
-  EXPECT_THROW(tubify(s, {}), InvalidArgument);
+  EXPECT_THROW(tubify(s, {.radius = 0}), InvalidArgument);
   EXPECT_THROW(tubify(s, {.sides = 2, .radius = 1}), InvalidArgument);
   EXPECT_THROW(tubify(s, {.sides = 300, .radius = 1}), InvalidArgument);
   EXPECT_THROW(tubify(s, {.radius = -1}), InvalidArgument);
