@@ -12,6 +12,17 @@ std::string format_number(double value) {
   return buf;
 }
 
+std::string format_float(float value) {
+  if (!std::isfinite(value)) return format_number(value);
+  char buf[32];
+  for (int digits = 6; digits < 9; ++digits) {
+    std::snprintf(buf, sizeof buf, "%.*g", digits, double(value));
+    if (std::strtof(buf, nullptr) == value) return buf;
+  }
+  std::snprintf(buf, sizeof buf, "%.9g", double(value));
+  return buf;
+}
+
 std::string range_text(const FieldInfo& info, bool integral) {
   const bool inf_max = info.max && std::isinf(*info.max);
   if (info.min && info.max && !inf_max)

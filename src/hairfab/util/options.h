@@ -32,6 +32,9 @@ struct FieldDescription {
 namespace detail {
 
 std::string format_number(double value);
+// The shortest text that reads back as the same float ("0.15", not the
+// double 0.150000006 that %.10g of the float gives).
+std::string format_float(float value);
 std::string range_text(const FieldInfo& info, bool integral);
 [[noreturn]] void throw_field_error(const std::string& path, const std::string& reason);
 // Parses a whole token; nullopt on junk ("3x", "", "nan" for integers).
@@ -44,14 +47,15 @@ std::string scalar_text(const T& value) {
   if constexpr (std::is_same_v<T, bool>) {
     return value ? "true" : "false";
   } else if constexpr (std::is_arithmetic_v<T>) {
-    return format_number(static_cast<double>(value));
+    if constexpr (std::is_same_v<T, float>) return format_float(value);
+    else return format_number(static_cast<double>(value));
   } else if constexpr (NamedEnum<T>) {
     return std::string(enum_name(value));
   } else if constexpr (std::is_same_v<T, std::string>) {
     return value;
   } else {  // number array
     std::string s;
-    for (std::size_t i = 0; i < kNumberArraySize<T>; ++i) s += (i ? "," : "") + format_number(value[i]);
+    for (std::size_t i = 0; i < kNumberArraySize<T>; ++i) s += (i ? "," : "") + scalar_text(value[i]);
     return s;
   }
 }
@@ -72,12 +76,11 @@ void check_scalar(const std::string& path, const T& value, const FieldInfo& info
     const double x = static_cast<double>(value);
     if (std::is_floating_point_v<T> && std::isnan(x)) throw_field_error(path, "must be a number, got nan");
     if (std::is_floating_point_v<T> && !info.allow_infinite && std::isinf(x))
-      throw_field_error(path, "must be finite, got " + format_number(x));
+      throw_field_error(path, "must be finite, got " + scalar_text(value));
     const bool below = info.min && (info.min_exclusive ? !(x > *info.min) : x < *info.min);
     const bool above = info.max && (info.max_exclusive ? !(x < *info.max) : x > *info.max);
     if (below || above)
-      throw_field_error(path, "must be " + range_text(info, std::is_integral_v<T>) + ", got " +
-                                  format_number(x));
+      throw_field_error(path, "must be " + range_text(info, std::is_integral_v<T>) + ", got " + scalar_text(value));
   } else if constexpr (IsNumberArray<T>::value) {
     for (const auto& x : value) check_scalar(path, x, info);
   }
@@ -178,13 +181,19 @@ FieldInfo set_field(T& options, std::string_view path, std::string_view text,
   for_each_field(options, [&](const std::string& p, auto& value, const FieldInfo& info) {
     if (found || p != full) return;
     using V = std::remove_cvref_t<decltype(value)>;
+    // Parsed and checked before it is stored: a rejected value leaves the field as it was.
     if constexpr (IsOptional<V>::value) {
-      if (text == "auto") value.reset();
-      else value = detail::parse_scalar<typename V::value_type>(p, text);
-      if (value) detail::check_scalar(p, *value, info);
+      if (text == "auto") {
+        value.reset();
+      } else {
+        const auto parsed = detail::parse_scalar<typename V::value_type>(p, text);
+        detail::check_scalar(p, parsed, info);
+        value = parsed;
+      }
     } else {
-      value = detail::parse_scalar<V>(p, text);
-      detail::check_scalar(p, value, info);
+      const V parsed = detail::parse_scalar<V>(p, text);
+      detail::check_scalar(p, parsed, info);
+      value = parsed;
     }
     found = info;
   }, prefix);
