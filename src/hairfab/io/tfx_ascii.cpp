@@ -12,12 +12,12 @@
 namespace hairfab::io {
 namespace {
 
-constexpr long long kMaxFollowHairs = 256;  // TfxFollowHairOptions' range
-// The shortest vertex line, "0 0 0\n": bounds a reservation by numVerts.
-constexpr std::size_t kMinVertexLineBytes = 6;
+// The shortest strand, "strand 0 numVerts 0\n": bounds a reservation by numStrands.
+constexpr std::size_t kMinStrandBytes = 20;
 
 // The header keys, in the order TressFX 2.0 writes them.
-constexpr std::array<std::string_view, 7> kKeys = {
+enum Key { kScale, kRotation, kTranslation, kBothEnds, kMaxVertices, kFollowHairs, kMaxRadius, kNumKeys };
+constexpr std::array<std::string_view, kNumKeys> kKeys = {
     "scale", "rotation", "translation", "bothEndsImmovable", "maxNumVerticesInStrand",
     "numFollowHairsPerGuideHair", "maxRadiusAroundGuideHair"};
 
@@ -100,33 +100,36 @@ std::uint64_t read_header(Records& r, TfxAsciiInfo& info) {
   std::uint64_t follow_line = 0;
   while (r.word() != "numStrands") {
     std::size_t key = 0;
-    while (key < kKeys.size() && kKeys[key] != r.word()) ++key;
-    if (key == kKeys.size())
+    while (key < kNumKeys && kKeys[key] != r.word()) ++key;
+    if (key == kNumKeys)
       r.fail("unknown header key " + quoted(r.word()) +
              " (expected scale, rotation, translation, bothEndsImmovable, maxNumVerticesInStrand, "
              "numFollowHairsPerGuideHair, maxRadiusAroundGuideHair or numStrands)");
     if (seen[key]) r.fail("header key " + quoted(r.word()) + " appears twice");
     seen[key] = true;
     constexpr long long kIntMax = std::numeric_limits<int>::max();
-    switch (key) {
-      case 0:
+    switch (static_cast<Key>(key)) {
+      case kScale:
         info.scale = r.number("scale");
         if (!(info.scale > 0)) r.fail("scale " + std::to_string(info.scale) + " must be > 0");
         break;
-      case 1: info.rotation = r.number3("rotation angle"); break;
-      case 2: info.translation = r.number3("translation"); break;
-      case 3: info.both_ends_immovable = r.integer("bothEndsImmovable", 0, kIntMax) != 0; break;
-      case 4: info.max_vertices_in_strand = r.integer("maxNumVerticesInStrand", 0, kIntMax); break;
-      case 5:
+      case kRotation: info.rotation = r.number3("rotation angle"); break;
+      case kTranslation: info.translation = r.number3("translation"); break;
+      case kBothEnds: info.both_ends_immovable = r.integer("bothEndsImmovable", 0, kIntMax) != 0; break;
+      case kMaxVertices:
+        info.max_vertices_in_strand = r.integer("maxNumVerticesInStrand", 0, kIntMax);
+        break;
+      case kFollowHairs:
         info.follow_hairs_per_guide = r.integer("numFollowHairsPerGuideHair", 0, kIntMax);
         follow_line = r.line();
         break;
-      case 6:
+      case kMaxRadius:
         info.max_radius_around_guide = r.number("maxRadiusAroundGuideHair");
         if (info.max_radius_around_guide < 0)
           r.fail("maxRadiusAroundGuideHair " + std::to_string(info.max_radius_around_guide) +
                  " must be >= 0");
         break;
+      case kNumKeys: break;
     }
     r.end_of_line();
     if (!r.next()) r.fail("the file ends in the header (expected 'numStrands')");
@@ -156,14 +159,9 @@ bool apply_header_transform(const TfxAsciiInfo& info, Strands& strands) {
 }  // namespace
 
 void TfxAsciiReadOptions::validate() const {
-  TfxFollowHairOptions follow;
-  follow.tip_separation = tip_separation;
-  try {
-    follow.validate();
-  } catch (const InvalidArgument&) {
+  if (!std::isfinite(tip_separation) || tip_separation < 0)
     throw InvalidArgument("TfxAsciiReadOptions.tip_separation",
                           "must be finite and >= 0, got " + std::to_string(tip_separation));
-  }
 }
 
 bool is_tfx_ascii(std::span<const char> bytes) {
@@ -197,8 +195,9 @@ Strands parse_tfx_ascii(std::span<const char> bytes, const std::string& source,
   info.guide_strands = num_strands;
 
   Strands strands;
-  // Reserve no more than the rest of the file can hold, whatever the counts say.
-  strands.reserve(std::min(num_strands, r.bytes_left() / kMinVertexLineBytes), 0);
+  // Reserve no more than the rest of the file can hold, whatever the counts
+  // say; points grow as they are read.
+  strands.reserve(std::min(num_strands, r.bytes_left() / kMinStrandBytes), 0);
   bool have_record = r.next();
   if (have_record && r.word() == "is") {  // "is sorted 1": no meaning for a reader
     r.keyword("sorted");
@@ -233,8 +232,6 @@ Strands parse_tfx_ascii(std::span<const char> bytes, const std::string& source,
     }
     if (std::uint64_t(strands.points.size()) + num_verts > kMaxCount)
       r.fail(strand + ": more than 2^32 - 1 points in all");
-    strands.points.reserve(strands.points.size() +
-                           std::min(num_verts, r.bytes_left() / kMinVertexLineBytes + 1));
     for (std::size_t k = 0; k < num_verts; ++k) {
       if (!r.next())
         r.fail("the file ends in " + strand + " after " + std::to_string(k) + " of its " +
@@ -263,9 +260,9 @@ Strands parse_tfx_ascii(std::span<const char> bytes, const std::string& source,
     auto fail_follow = [&](const std::string& why) -> void {
       throw IoError(source, why, {.line = follow_line ? follow_line : 1});
     };
-    if (info.follow_hairs_per_guide > kMaxFollowHairs)
+    if (info.follow_hairs_per_guide > kMaxTfxFollowHairsPerGuide)
       fail_follow("numFollowHairsPerGuideHair " + std::to_string(info.follow_hairs_per_guide) +
-                  " exceeds " + std::to_string(kMaxFollowHairs) + " follow hairs per guide");
+                  " exceeds " + std::to_string(kMaxTfxFollowHairsPerGuide) + " follow hairs per guide");
     const std::uint64_t grown =
         std::uint64_t(strands.num_points()) * (std::uint64_t(info.follow_hairs_per_guide) + 1);
     if (grown > std::uint64_t(kMaxCount))

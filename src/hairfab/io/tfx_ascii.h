@@ -5,13 +5,13 @@
 // CAssetLoader::LoadAppend) and the files they read:
 //
 //   version 2.0                        optional; TressFX 1.0 files start at numStrands
-//   scale 1.0                          \
-//   rotation 0 0 0                      |  version >= 2.0: these seven lines, in
-//   translation 0 0 0                   |  this order (we accept any order, any
-//   bothEndsImmovable 0                 |  subset, and also after version 1.0);
-//   maxNumVerticesInStrand 32           |  missing keys take AssetConverter's
-//   numFollowHairsPerGuideHair 4        |  defaults (1, 0 0 0, 0 0 0, 0, -, 4, 0.5)
-//   maxRadiusAroundGuideHair 0.5       /
+//   scale 1.0                          version >= 2.0: these seven lines, in
+//   rotation 0 0 0                     this order (we accept any order, any
+//   translation 0 0 0                  subset, and also after version 1.0);
+//   bothEndsImmovable 0                missing keys take AssetConverter's
+//   maxNumVerticesInStrand 32          defaults (1, 0 0 0, 0 0 0, 0, none,
+//   numFollowHairsPerGuideHair 4       4, 0.5)
+//   maxRadiusAroundGuideHair 0.5
 //   numStrands 2
 //   is sorted 1                        optional
 //   strand 0 numVerts 3 texcoord 0.000000 0.522833
@@ -37,9 +37,9 @@
 // simulation: we keep every strand and point as stored (TressFX drops strands
 // of 2 or fewer points, TressFX 1.0 drops points closer than 0.05 to the
 // previous one, AssetConverter cuts strands at maxNumVerticesInStrand and
-// rounds the strand count down to a multiple of 64); a non-finite coordinate
-// (including MSVC's "-1.#INF", which TressFX skips) is an error, as in every
-// hairfab reader; numStrands must match the file.
+// rounds the strand count down to a multiple of its thread group size); a
+// non-finite coordinate (including MSVC's "-1.#INF", which TressFX skips) is
+// an error, as in every hairfab reader; numStrands must match the file.
 //
 // The file holds guide strands. With TfxAsciiReadOptions::grow_follow_hairs
 // the reader adds numFollowHairsPerGuideHair follow hairs per guide within

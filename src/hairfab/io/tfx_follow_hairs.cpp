@@ -11,8 +11,6 @@
 namespace hairfab::io {
 namespace {
 
-constexpr int kMaxPerGuide = 256;
-
 // Two unit vectors perpendicular to the unit vector n and to each other.
 void perpendicular_basis(const Vec3f& n, Vec3f& t0, Vec3f& t1) {
   // Cross with the axis n is least aligned with, so the result is never tiny.
@@ -27,9 +25,10 @@ void perpendicular_basis(const Vec3f& n, Vec3f& t0, Vec3f& t1) {
 }  // namespace
 
 void TfxFollowHairOptions::validate() const {
-  if (per_guide < 0 || per_guide > kMaxPerGuide)
+  if (per_guide < 0 || per_guide > kMaxTfxFollowHairsPerGuide)
     throw InvalidArgument("TfxFollowHairOptions.per_guide",
-                          "must be in [0, 256], got " + std::to_string(per_guide));
+                          "must be in [0, " + std::to_string(kMaxTfxFollowHairsPerGuide) + "], got " +
+                              std::to_string(per_guide));
   if (!std::isfinite(max_radius) || max_radius < 0)
     throw InvalidArgument("TfxFollowHairOptions.max_radius",
                           "must be finite and >= 0, got " + std::to_string(max_radius));

@@ -22,6 +22,10 @@
 
 namespace hairfab::io {
 
+// More follow hairs per guide than any TressFX asset uses: the bound keeps a
+// small file from asking for unbounded memory.
+inline constexpr int kMaxTfxFollowHairsPerGuide = 256;
+
 struct TfxFollowHairOptions {
   int per_guide = 4;            // follow hairs per guide (numFollowHairsPerGuideHair), [0, 256]
   float max_radius = 0.5f;      // half-width of the root offset square (maxRadiusAroundGuideHair), >= 0
