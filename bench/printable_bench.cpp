@@ -46,7 +46,7 @@ void run(benchmark::State& state, PrintableMethod method, const Strands* strands
     benchmark::DoNotOptimize(mesh.positions.data());
   }
   state.counters["faces"] = double(report.fidelity ? report.fidelity->faces : 0);
-  for (const auto& [stage, seconds] : report.stages) state.counters[stage + "_s"] = seconds;
+  for (const StageTime& stage : report.run.stages) state.counters[stage.name + "_s"] = stage.seconds;
 }
 
 void BM_Generated10k(benchmark::State& state, PrintableMethod method) {

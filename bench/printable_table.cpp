@@ -113,11 +113,11 @@ int main(int argc, char** argv) {
       }
       ++total[method];
       seconds[method] += r.total_seconds;
-      for (const auto& [stage, s] : r.stages) {
+      for (const StageTime& stage : r.run.stages) {
         char buf[64];
-        std::snprintf(buf, sizeof buf, "%s%s %.2f", stages.empty() ? "" : ", ", stage.c_str(), s);
+        std::snprintf(buf, sizeof buf, "%s%s %.2f", stages.empty() ? "" : ", ", stage.name.c_str(), stage.seconds);
         stages += buf;
-        row["stage_seconds"][stage] = s;
+        row["stage_seconds"][stage.name] = stage.seconds;
       }
       row["printable"] = status == "yes";
       row["seconds"] = r.total_seconds;

@@ -11,12 +11,12 @@
 #include "hairfab/render/framing.h"
 #include "hairfab/render/hair_renderer.h"
 #include "hairfab/render/mesh_renderer.h"
-#include "report_json.h"
 #include "hairfab/spatial/parametric_head.h"
 #include "hairfab/strands/hairstyle_generator.h"
 #include "hairfab/strands/strand_stats.h"
 #include "hairfab/strands/subsample.h"
 #include "hairfab/strands/tubify.h"
+#include "hairfab/util/json.h"
 #include "hairfab/util/timer.h"
 
 namespace hairfab::cli {

@@ -4,12 +4,13 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 
 #include "command.h"
 #include "hairfab/io/dir_field.h"
 #include "hairfab/printable/make_printable.h"
-#include "report_json.h"
+#include "hairfab/util/json.h"
+#include "json_table.h"
+#include "option_flags.h"
 
 namespace hairfab::cli {
 
@@ -17,60 +18,12 @@ namespace fs = std::filesystem;
 
 namespace {
 
-void write_json(const nlohmann::ordered_json& j, const fs::path& path) {
-  std::ofstream out(path);
-  out << j.dump(2) << "\n";
-  if (!out) throw IoError(path.string(), "cannot write the report");
-}
-
+// The file and batch flags; every pipeline option is a declared field of
+// PrintableOptions, bound by bind_option_flags (option_flags.h).
 struct PrintableFlags {
-  std::string input, output, from, to, method = "chen", head, report, batch;
-  std::string height = "200mm", min_wall = "0.8mm", alpha, offset, edge;
-  std::string up, front;
-  std::size_t faces = 0;
-  int poisson_depth = 0, poisson_threads = -1, remesh_iterations = 0;
-  double beta = -1;
-  double max_thin = -1;
-  bool merge_head = false, no_remesh = false, dir = false, ascii = false, no_thickness = false;
-
-  PrintableOptions options() const {
-    PrintableOptions o;
-    const auto m = parse_method(method);
-    if (!m) throw UsageError("--method: unknown method '" + method + "' (chen, wrap, voxel or sdf)");
-    o.method = *m;
-    o.print_height_mm = parse_length_mm(height, "--height");
-    o.min_wall_mm = parse_length_mm(min_wall, "--min-wall");
-    o.check_thickness = !no_thickness;
-    if (max_thin >= 0) {
-      if (max_thin > 1) throw UsageError("--max-thin: must be a fraction in [0, 1]");
-      o.max_thin_fraction = max_thin;
-    }
-    // The wrap's offset follows the minimum wall (0.7 x, see WrapOptions):
-    // a lone strand's tube is then at least one printable wall thick.
-    o.wrap.offset_mm = offset.empty() ? 0.7 * o.min_wall_mm : parse_length_mm(offset, "--offset");
-    if (!alpha.empty()) o.wrap.alpha_mm = parse_length_mm(alpha, "--alpha");
-    if (faces > 0 && !edge.empty()) throw UsageError("give --faces or --edge, not both");
-    if (faces > 0) {
-      if (faces < 100 || faces > 10'000'000) throw UsageError("--faces: must be in [100, 10000000]");
-      o.remeshing.target_faces = faces;
-    }
-    if (!edge.empty()) o.remesh_edge_mm = parse_length_mm(edge, "--edge");
-    o.remesh = !no_remesh;
-    if (poisson_depth != 0) o.chen.poisson.depth = poisson_depth;
-    if (beta >= 0) o.chen.scalp_offset.beta_fraction = beta;
-    if (poisson_threads >= 0) o.chen.poisson.threads = poisson_threads;
-    if (remesh_iterations != 0) o.remeshing.iterations = remesh_iterations;
-    o.merge_head = merge_head;
-    if (merge_head && head.empty()) throw UsageError("--merge-head needs --head HEAD");
-    o.chen.calibration.up = up;
-    o.chen.calibration.front = front;
-    try {
-      o.validate();
-    } catch (const InvalidArgument& e) {
-      throw UsageError(e.what());
-    }
-    return o;
-  }
+  std::string input, output, from, to, head, report, batch;
+  bool dir = false, ascii = false;
+  PrintableOptions options;
 };
 
 fs::path dir_path(const fs::path& mesh_path) {
@@ -116,11 +69,11 @@ int run_batch(const PrintableFlags& f, const PrintableOptions& options, const Tr
   const std::string ext = f.to.empty() ? "stl" : f.to;
   if (!io::parse_mesh_format(ext)) throw UsageError("--to: unknown mesh format '" + ext + "'");
 
-  nlohmann::ordered_json results = nlohmann::ordered_json::array();
+  Json results = Json::array();
   std::size_t ok = 0, failed = 0, skipped = 0;
   for (std::size_t i = 0; i < inputs.size(); ++i) {
     const fs::path& in = inputs[i];
-    nlohmann::ordered_json entry;
+    Json entry;
     entry["input"] = in.filename().string();
     // .ply and .obj hold meshes as often as strands (heads beside hair).
     if (io::detect_content(in) == io::FileContent::kMesh) {
@@ -149,7 +102,7 @@ int run_batch(const PrintableFlags& f, const PrintableOptions& options, const Tr
     }
     results.push_back(entry);
   }
-  nlohmann::ordered_json j;
+  Json j;
   j["method"] = std::string(method_name(options.method));
   j["inputs"] = inputs.size();
   j["ok"] = ok;
@@ -157,7 +110,7 @@ int run_batch(const PrintableFlags& f, const PrintableOptions& options, const Tr
   j["skipped"] = skipped;
   j["results"] = results;
   const fs::path report_path = f.report.empty() ? out_dir / "batch_report.json" : fs::path(f.report);
-  write_json(j, report_path);
+  write_json_file(j, report_path);
   std::printf("%zu converted, %zu failed, %zu skipped (report: %s)\n", ok, failed, skipped,
               report_path.string().c_str());
   return failed == 0 ? 0 : 1;
@@ -175,35 +128,29 @@ Command make_printable_command() {
                 ->required();
             app.add_option("--to", f->to, "Output mesh format, overriding the extension (batch: stl)");
             app.add_flag("--ascii", f->ascii, "Write PLY/STL as ascii");
-            app.add_option("--method", f->method, "chen (Chen et al.), wrap (alpha wrap), voxel or sdf (baselines)")
-                ->capture_default_str();
             app.add_option("--head", f->head, "Head mesh in the strands' frame (scalp offset; --merge-head)");
-            app.add_flag("--merge-head", f->merge_head, "Unite hair and (closed) head into one solid");
-            app.add_option("--faces", f->faces, "Target face count of the remeshing (default 100000)");
-            app.add_option("--edge", f->edge, "Target edge length at print size instead, e.g. 1mm");
-            app.add_flag("--no-remesh", f->no_remesh, "Keep the reconstruction's own triangles");
-            app.add_option("--height", f->height, "Print height of the hairstyle (y extent), e.g. 200mm")
-                ->capture_default_str();
-            app.add_option("--min-wall", f->min_wall, "Thinnest printable wall at print size")
-                ->capture_default_str();
-            app.add_option("--max-thin", f->max_thin, "Largest area fraction allowed below --min-wall (0.05)");
-            app.add_flag("--no-thickness", f->no_thickness, "Skip the wall-thickness check");
-            app.add_option("--alpha", f->alpha, "wrap: alpha at print size (default 3mm)");
-            app.add_option("--offset", f->offset, "wrap: offset at print size (default 0.7 x --min-wall)");
-            app.add_option("--up", f->up, "chen: the input's up axis (+x..-z), default detected");
-            app.add_option("--front", f->front, "chen: the input's front axis, default detected");
-            app.add_option("--beta", f->beta, "chen: scalp offset beta / scalp length (eq. 2; default 0.1, 0 = none)");
-            app.add_option("--poisson-depth", f->poisson_depth, "chen: Poisson octree depth in [5, 12] (default 8)");
-            app.add_option("--poisson-threads", f->poisson_threads, "chen: Poisson solver threads (0 = all cores; default 1)");
-            app.add_option("--remesh-iterations", f->remesh_iterations, "Isotropic remeshing iterations in [1, 50] (default 3)");
+            bind_option_flags(app, f->options);
+            // The method's own message ("unknown method") before the generic one.
+            app.get_option("--method")->check(
+                [](const std::string& name) {
+                  return parse_method(name) ? std::string()
+                                            : "unknown method '" + name + "' (" + enum_choices<PrintableMethod>() + ")";
+                },
+                "");
+            bind_set_flag(app, f->options, "printable");
             app.add_option("--report", f->report, "Write the pipeline report (JSON)");
             app.add_flag("--dir", f->dir, "Also write the direction field as OUTPUT.dir (Chen's database format)");
             app.add_option("--batch", f->batch, "Convert every strand file of this folder into -o FOLDER");
-            return [f] {
+            const CLI::Option* faces = app.get_option("--faces");
+            const CLI::Option* edge = app.get_option("--edge");
+            return [f, faces, edge] {
               if (f->batch.empty() == f->input.empty())
                 throw UsageError(f->batch.empty() ? "printable: give an input file or --batch DIR"
                                                   : "printable: give an input file or --batch, not both");
-              const PrintableOptions options = f->options();
+              if (faces->count() > 0 && edge->count() > 0) throw UsageError("give --faces or --edge, not both");
+              if (f->options.merge_head && f->head.empty()) throw UsageError("--merge-head needs --head HEAD");
+              const PrintableOptions& options = f->options;
+              options.validate();
               std::optional<TriMesh> head;
               if (!f->head.empty()) head = io::read_mesh(f->head);
               if (!f->batch.empty()) return run_batch(*f, options, head ? &*head : nullptr);
@@ -212,12 +159,12 @@ Command make_printable_command() {
               try {
                 const TriMesh mesh = convert_one(f->input, f->from, head ? &*head : nullptr, options, report);
                 write_outputs(mesh, f->output, *f);
-                if (!f->report.empty()) write_json(to_json(report), f->report);
+                if (!f->report.empty()) write_json_file(to_json(report), f->report);
                 say("wrote " + f->output + " (" + std::to_string(mesh.num_faces()) + " faces" +
                     (f->dir ? ", " + dir_path(f->output).string() : std::string()) + ")");
                 std::printf("%s\n", summary(mesh, report).c_str());
               } catch (const NotPrintableError&) {
-                if (!f->report.empty()) write_json(to_json(report), f->report);
+                if (!f->report.empty()) write_json_file(to_json(report), f->report);
                 throw;
               }
               return 0;
@@ -237,18 +184,18 @@ Command make_compare_command() {
             app.add_option("mesh", o->mesh, "Mesh (ply|obj|stl|3mf)")->required();
             app.add_option("strands", o->strands, "Strand file the mesh was made from")->required();
             app.add_option("--from", o->from, "Strand format, overriding the extension");
-            app.add_option("--max-points", o->fidelity.max_strand_points,
-                           "Evaluate at most this many strand points (0 = all)")
-                ->capture_default_str();
+            bind_option_flags(app, o->fidelity);
+            bind_set_flag(app, o->fidelity, "compare");
             app.add_flag("--json", o->json, "Print JSON instead of a table");
             app.add_option("--report", o->report, "Also write the metrics as JSON to this file");
             return [o] {
+              o->fidelity.validate();
               const TriMesh mesh = io::read_mesh(o->mesh);
               const Strands strands = io::read_strands(o->strands, strand_format_flag(o->from, "--from"));
-              const nlohmann::ordered_json j = to_json(measure_fidelity(mesh, strands, o->fidelity));
+              const Json j = to_json(measure_fidelity(mesh, strands, o->fidelity));
               if (o->json) std::printf("%s\n", j.dump(2).c_str());
               else print_json_table(j);
-              if (!o->report.empty()) write_json(j, o->report);
+              if (!o->report.empty()) write_json_file(j, o->report);
               return 0;
             };
           }};

@@ -55,6 +55,7 @@
 #include "hairfab/geometry/cgal_mesh.h"
 #include "hairfab/geometry/self_intersections.h"
 #include "hairfab/util/error.h"
+#include "hairfab/util/options.h"
 
 namespace hairfab {
 namespace {
@@ -443,10 +444,7 @@ struct Repairer {
 
 }  // namespace
 
-void MeshRepairOptions::validate() const {
-  if (!(min_shell_area_fraction >= 0.0 && min_shell_area_fraction <= 1.0))
-    throw InvalidArgument("min_shell_area_fraction", "must be in [0, 1]");
-}
+void MeshRepairOptions::validate(const std::string& path) const { validate_fields(*this, path); }
 
 TriMesh repair_mesh(const TriMesh& mesh, const MeshRepairOptions& options,
                     MeshRepairReport* report) {

@@ -14,12 +14,13 @@
 #include <vector>
 
 #include "hairfab/core/trimesh.h"
+#include "hairfab/util/fields.h"
 
 namespace hairfab {
 
 struct MeshRepairOptions {
   // Drop shells (connected components) whose area is below this fraction of
-  // the largest shell's area; [0, 1]. Reconstructions leave small bubbles.
+  // the largest shell's area. Reconstructions leave small bubbles.
   double min_shell_area_fraction = 0.01;
   // Keep only the largest shell (a single solid).
   bool keep_largest_shell_only = false;
@@ -28,7 +29,15 @@ struct MeshRepairOptions {
   // Try to remove self-intersections.
   bool remove_self_intersections = true;
 
-  void validate() const;
+  template <class Self, class V>
+  static void fields(Self& s, V& v) {
+    v("min_shell_area_fraction", s.min_shell_area_fraction,
+      {.min = 0, .max = 1, .help = "drop shells smaller than this fraction of the largest shell's area"});
+    v("keep_largest_shell_only", s.keep_largest_shell_only, {.help = "keep only the largest shell"});
+    v("drop_open_shells", s.drop_open_shells, {.help = "drop shells that are not closed"});
+    v("remove_self_intersections", s.remove_self_intersections, {.help = "try to remove self-intersections"});
+  }
+  void validate(const std::string& path = "repair") const;
 };
 
 struct MeshRepairReport {
@@ -40,6 +49,17 @@ struct MeshRepairReport {
   bool reoriented = false;
   // One line per action taken, for the pipeline's report.
   std::vector<std::string> actions;
+
+  template <class Self, class V>
+  static void fields(Self& s, V& v) {
+    v("merged_vertices", s.merged_vertices);
+    v("removed_degenerate_faces", s.removed_degenerate_faces);
+    v("removed_shells", s.removed_shells);
+    v("self_intersecting_pairs_before", s.self_intersecting_pairs_before);
+    v("self_intersecting_pairs_after", s.self_intersecting_pairs_after);
+    v("reoriented", s.reoriented);
+    v("actions", s.actions);
+  }
 };
 
 // Returns the repaired mesh (attributes dropped). Never throws on a bad

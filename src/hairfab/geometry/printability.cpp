@@ -15,6 +15,7 @@
 #include "hairfab/geometry/self_intersections.h"
 #include "hairfab/spatial/ray_caster.h"
 #include "hairfab/util/error.h"
+#include "hairfab/util/options.h"
 #include "hairfab/util/parallel.h"
 
 namespace hairfab {
@@ -110,20 +111,7 @@ void check_thickness(const TriMesh& mesh, const std::vector<Tri>& tris,
 
 }  // namespace
 
-void PrintabilityOptions::validate() const {
-  if (!(degenerate_area >= 0.0) || !std::isfinite(degenerate_area))
-    throw InvalidArgument("degenerate_area", "must be finite and >= 0, got " +
-                                                 std::to_string(degenerate_area));
-  if (!(print_height_mm >= 0.0) || !std::isfinite(print_height_mm))
-    throw InvalidArgument("print_height_mm", "must be finite and >= 0 (0 = no thickness "
-                                             "check), got " + std::to_string(print_height_mm));
-  if (!(min_wall_mm > 0.0) || !std::isfinite(min_wall_mm))
-    throw InvalidArgument("min_wall_mm",
-                          "must be finite and > 0, got " + std::to_string(min_wall_mm));
-  if (!(max_thin_fraction >= 0.0 && max_thin_fraction <= 1.0))
-    throw InvalidArgument("max_thin_fraction",
-                          "must be in [0, 1], got " + std::to_string(max_thin_fraction));
-}
+void PrintabilityOptions::validate(const std::string& path) const { validate_fields(*this, path); }
 
 bool PrintabilityReport::printable() const {
   return closed && edge_manifold && vertex_manifold && oriented && positive_volume &&

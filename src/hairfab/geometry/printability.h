@@ -13,16 +13,18 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "hairfab/core/trimesh.h"
+#include "hairfab/util/fields.h"
 
 namespace hairfab {
 
 struct PrintabilityOptions {
   // A face whose area is at most degenerate_area x (bbox diagonal)^2 is
-  // degenerate (as is any face with a repeated vertex index); >= 0.
+  // degenerate (as is any face with a repeated vertex index).
   double degenerate_area = 1e-12;
   // Run the (most expensive) self-intersection test.
   bool check_self_intersections = true;
@@ -36,19 +38,36 @@ struct PrintabilityOptions {
   // height cannot be scaled: it fails the check. Rays start 1e-6 x the
   // bounding-box diagonal past the face (coincident walls are the
   // self-intersection test's business).
-  double print_height_mm = 0.0;  // >= 0, 0 = no thickness check
+  double print_height_mm = 0.0;  // 0 = no thickness check
   // Minimum printable wall thickness; 0.8 mm is the common minimum of resin
-  // (SLA) and FDM print services for supported walls. > 0.
+  // (SLA) and FDM print services for supported walls.
   double min_wall_mm = 0.8;
   // The mesh passes when at most this fraction of its area is thinner than
-  // min_wall_mm (strand tips taper: a small fraction is normal); [0, 1].
+  // min_wall_mm (strand tips taper: a small fraction is normal).
   double max_thin_fraction = 0.05;
   // At most this many lines of each kind of problem in the report's
   // `problems` list (counts are always complete).
   std::size_t max_reported = 20;
 
+  template <class Self, class V>
+  static void fields(Self& s, V& v) {
+    v("degenerate_area", s.degenerate_area,
+      {.min = 0, .help = "a face of area <= this x (bbox diagonal)^2 is degenerate"});
+    v("check_self_intersections", s.check_self_intersections,
+      {.help = "run the (slowest) self-intersection test", .flag = "no-self-intersections"});
+    v("print_height_mm", s.print_height_mm,
+      {.min = 0, .unit = "mm", .help = "print height (y extent): checks the wall thickness at that size (0 = no check)",
+       .flag = "height"});
+    v("min_wall_mm", s.min_wall_mm,
+      {.min = 0, .min_exclusive = true, .unit = "mm", .help = "minimum printable wall thickness",
+       .ref = "common minimum of resin and FDM print services", .flag = "min-wall"});
+    v("max_thin_fraction", s.max_thin_fraction,
+      {.min = 0, .max = 1, .help = "largest accepted area fraction thinner than the minimum wall",
+       .flag = "max-thin"});
+    v("max_reported", s.max_reported, {.help = "at most this many problem lines of each kind"});
+  }
   // Throws InvalidArgument naming the field.
-  void validate() const;
+  void validate(const std::string& path = "printability") const;
 };
 
 inline constexpr std::size_t kMaxListedIntersectingFaces = 100000;
@@ -89,6 +108,45 @@ struct PrintabilityReport {
   // All the checks passed (and the mesh has at least one face); thickness
   // counts only when it was checked.
   bool printable() const;
+
+  // JSON (hairfab check --json, the printable report): `printable` first;
+  // the thickness results are null when the thickness was not checked;
+  // self_intersecting_faces is left out (up to 100k indices).
+  template <class Self, class V>
+  static void fields(Self& s, V& v) {
+    const bool printable = s.printable();
+    v("printable", printable);
+    v("closed", s.closed);
+    v("edge_manifold", s.edge_manifold);
+    v("vertex_manifold", s.vertex_manifold);
+    v("oriented", s.oriented);
+    v("positive_volume", s.positive_volume);
+    v("no_self_intersections", s.no_self_intersections);
+    v("no_degenerate_faces", s.no_degenerate_faces);
+    v("shells", s.shells);
+    v("volume", s.volume);
+    v("area", s.area);
+    v("boundary_edges", s.boundary_edges);
+    v("non_manifold_edges", s.non_manifold_edges);
+    v("non_manifold_vertices", s.non_manifold_vertices);
+    v("inconsistent_edges", s.inconsistent_edges);
+    v("degenerate_faces", s.degenerate_faces);
+    v("self_intersecting_pairs", s.self_intersecting_pairs);
+    v("thickness_checked", s.thickness_checked);
+    auto if_checked = [&](double x) { return s.thickness_checked ? std::optional<double>(x) : std::nullopt; };
+    const std::optional<bool> thick_enough =
+        s.thickness_checked ? std::optional<bool>(s.thick_enough) : std::nullopt;
+    const std::optional<double> thin_fraction = if_checked(s.thin_fraction);
+    const std::optional<double> unmeasured_fraction = if_checked(s.unmeasured_fraction);
+    const std::optional<double> min_thickness_mm = if_checked(s.min_thickness_mm);
+    const std::optional<double> mm_per_unit = if_checked(s.mm_per_unit);
+    v("thick_enough", thick_enough);
+    v("thin_fraction", thin_fraction);
+    v("unmeasured_fraction", unmeasured_fraction);
+    v("min_thickness_mm", min_thickness_mm, {.unit = "mm"});
+    v("mm_per_unit", mm_per_unit);
+    v("problems", s.problems);
+  }
 };
 
 // Throws InvalidArgument for bad options and InvalidData for an invalid mesh

@@ -32,6 +32,7 @@
 #include "hairfab/core/mesh_topology.h"
 #include "hairfab/geometry/cgal_mesh.h"
 #include "hairfab/util/error.h"
+#include "hairfab/util/options.h"
 
 namespace hairfab {
 namespace {
@@ -39,7 +40,6 @@ namespace {
 namespace PMP = CGAL::Polygon_mesh_processing;
 using detail::CgalMesh;
 
-constexpr std::size_t kMinFaces = 100;
 // CGAL keeps edges within [4/5, 4/3] of its target and its output's mean
 // edge is about 0.9 of it, so it is asked for this much more for the mean
 // edge, and the face count, to come out near the request. Measured on
@@ -78,19 +78,7 @@ void check_remeshable(const TriMesh& mesh) {
 
 }  // namespace
 
-void RemeshOptions::validate() const {
-  if (target_faces < kMinFaces || target_faces > kMaxFaces)
-    throw InvalidArgument("target_faces",
-                          "must be in [100, 10000000], got " + std::to_string(target_faces));
-  if (!(target_edge_length >= 0.0) || !std::isfinite(target_edge_length))
-    throw InvalidArgument("target_edge_length",
-                          "must be finite and >= 0 (0 = derive from target_faces)");
-  if (iterations < 1 || iterations > 50)
-    throw InvalidArgument("iterations", "must be in [1, 50], got " + std::to_string(iterations));
-  if (relaxation_steps < 0 || relaxation_steps > 50)
-    throw InvalidArgument("relaxation_steps",
-                          "must be in [0, 50], got " + std::to_string(relaxation_steps));
-}
+void RemeshOptions::validate(const std::string& path) const { validate_fields(*this, path); }
 
 double edge_length_for_faces(double area, std::size_t faces) {
   if (!(area > 0.0) || !std::isfinite(area) || faces == 0) return 0.0;

@@ -15,8 +15,10 @@
 #include <vector>
 
 #include "hairfab/geometry/cgal_mesh.h"
+#include "hairfab/geometry/printability.h"
 #include "hairfab/strands/resample.h"
 #include "hairfab/util/error.h"
+#include "hairfab/util/options.h"
 
 namespace hairfab {
 namespace {
@@ -81,12 +83,7 @@ Strands coarsened(const Strands& strands, double segment_length) {
 
 }  // namespace
 
-void WrapOptions::validate() const {
-  if (!finite_positive(alpha_mm)) throw InvalidArgument("alpha_mm", "must be finite and > 0");
-  if (!finite_positive(offset_mm)) throw InvalidArgument("offset_mm", "must be finite and > 0");
-  if (!std::isfinite(segment_mm) || segment_mm < 0.0)
-    throw InvalidArgument("segment_mm", "must be finite and >= 0");
-}
+void WrapOptions::validate(const std::string& path) const { validate_fields(*this, path); }
 
 TriMesh alpha_wrap_strands(const Strands& strands, double mm_per_unit,
                            const WrapOptions& options) {
@@ -98,10 +95,11 @@ TriMesh alpha_wrap_strands(const Strands& strands, double mm_per_unit,
   if (strands.num_points() == 0) throw InvalidData("alpha wrap: strands have no points");
 
   // Everything below is in strand units.
+  const double offset_mm = options.offset_for_wall(PrintabilityOptions{}.min_wall_mm);
   const double alpha = options.alpha_mm / mm_per_unit;
-  const double offset = options.offset_mm / mm_per_unit;
+  const double offset = offset_mm / mm_per_unit;
   const double segment_length =
-      (options.segment_mm > 0.0 ? options.segment_mm : options.offset_mm) / mm_per_unit;
+      (options.segment_mm > 0.0 ? options.segment_mm : offset_mm) / mm_per_unit;
 
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(HUGE_VAL), hi = -lo;
   for (const Vec3f& p : strands.points) {
@@ -116,7 +114,7 @@ TriMesh alpha_wrap_strands(const Strands& strands, double mm_per_unit,
                                           " mm (at most 1/" +
                                           std::to_string(int(kMaxExtentOverAlpha)) + " of it)");
   if (extent / offset > kMaxExtentOverOffset)
-    throw InvalidArgument("offset_mm", "offset " + std::to_string(options.offset_mm) +
+    throw InvalidArgument("offset_mm", "offset " + std::to_string(offset_mm) +
                                            " mm is too small for the strands' extent of " +
                                            std::to_string(extent * mm_per_unit) +
                                            " mm (at most 1/" +

@@ -21,26 +21,50 @@
 #pragma once
 
 #include <cstddef>
+#include <optional>
+#include <string>
 
 #include "hairfab/core/strands.h"
 #include "hairfab/core/trimesh.h"
+#include "hairfab/util/fields.h"
 
 namespace hairfab {
 
+// The offset follows the minimum printable wall: a lone strand's wrap is a
+// tube whose cross-section can be as thin as a triangle inscribed in the
+// offset circle, 1.5 x offset from a face to the opposite vertex, so
+// 0.7 x the wall keeps that >= the wall (0.56 mm for the 0.8 mm default).
+inline constexpr double kWrapOffsetPerWall = 0.7;
+
 struct WrapOptions {
   // In millimetres at print size (the caller gives the scale).
-  double alpha_mm = 3.0;   // > 0 (2 mm: more detail, ~2x slower; see above)
-  // > 0. The wrap's facets are chords of the offset surface: around a lone
-  // strand its cross-section can be as thin as a triangle inscribed in the
-  // offset circle, 1.5 x offset from a face to the opposite vertex. 0.56 mm
-  // = 0.7 x the default 0.8 mm minimum wall keeps that >= the wall.
-  double offset_mm = 0.56;
+  double alpha_mm = 3.0;  // 2 mm: more detail, ~2x slower; see above
+  // Unset ("auto"): kWrapOffsetPerWall x the minimum wall, which
+  // make_printable takes from PrintableOptions::min_wall_mm (and
+  // alpha_wrap_strands alone from PrintabilityOptions' default 0.8 mm).
+  std::optional<double> offset_mm;
   // Strands are resampled to segments of about this length (mm at print
-  // size) before wrapping; 0 = offset_mm (finer buys nothing: the wrap
-  // cannot resolve below its offset). >= 0.
+  // size) before wrapping; 0 = the offset (finer buys nothing: the wrap
+  // cannot resolve below its offset).
   double segment_mm = 0.0;
 
-  void validate() const;
+  template <class Self, class V>
+  static void fields(Self& s, V& v) {
+    v("alpha_mm", s.alpha_mm, {.min = 0, .min_exclusive = true, .unit = "mm",
+                               .help = "wrap: alpha at print size (largest gap the wrap does not enter)",
+                               .ref = "Portaneri et al. 2022; 3 mm keeps the wrap under 10 s", .flag = "alpha"});
+    v("offset_mm", s.offset_mm, {.min = 0, .min_exclusive = true, .unit = "mm",
+                                 .help = "wrap: offset at print size (auto = 0.7 x the minimum wall)",
+                                 .ref = "Portaneri et al. 2022", .flag = "offset"});
+    v("segment_mm", s.segment_mm, {.min = 0, .unit = "mm",
+                                   .help = "wrap: strand resampling before wrapping (0 = the offset)"});
+  }
+  void validate(const std::string& path = "wrap") const;
+
+  // offset_mm, or kWrapOffsetPerWall x min_wall_mm when unset.
+  double offset_for_wall(double min_wall_mm) const {
+    return offset_mm.value_or(kWrapOffsetPerWall * min_wall_mm);
+  }
 };
 
 // Wrap of the strand segments; mm_per_unit: millimetres at print size per

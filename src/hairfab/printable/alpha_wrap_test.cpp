@@ -74,7 +74,7 @@ TEST(AlphaWrapTest, WrapIsPrintableAndEnclosesEveryStrandAtTheOffset) {
   for (const Vec3f& p : s.points) ASSERT_LT(dist.signed_distance(p), 0.f) << p.transpose();
   // Every wrap vertex lies on the offset surface: at `offset` from the
   // nearest strand segment (CGAL's Steiner points, to 1 % of the offset).
-  const double offset = opt.offset_mm / scale;
+  const double offset = *opt.offset_mm / scale;
   for (std::size_t v = 0; v < wrap.num_vertices(); ++v) {
     const Eigen::Vector3d x = wrap.positions[v].cast<double>();
     double best = std::numeric_limits<double>::max();

@@ -11,6 +11,7 @@
 
 #include "hairfab/strands/transform.h"
 #include "hairfab/util/error.h"
+#include "hairfab/util/options.h"
 
 namespace hairfab {
 namespace {
@@ -167,19 +168,20 @@ Vec3d detect_front(const Cues& c, const std::optional<Vec3d>& centre, const Vec3
 
 }  // namespace
 
-void CalibrationOptions::validate() const {
+void CalibrationOptions::validate(const std::string& path) const {
+  validate_fields(*this, path);
   std::optional<int> u, f;
   if (!up.empty()) {
     u = parse_axis(up);
-    if (!u) throw InvalidArgument("up", "'" + up + "' is not one of +x, -x, +y, -y, +z, -z");
+    if (!u) throw InvalidArgument(path + ".up", "'" + up + "' is not one of +x, -x, +y, -y, +z, -z");
   }
   if (!front.empty()) {
     f = parse_axis(front);
     if (!f)
-      throw InvalidArgument("front", "'" + front + "' is not one of +x, -x, +y, -y, +z, -z");
+      throw InvalidArgument(path + ".front", "'" + front + "' is not one of +x, -x, +y, -y, +z, -z");
   }
   if (u && f && *u / 2 == *f / 2)
-    throw InvalidArgument("front", "'" + front + "' is not perpendicular to up '" + up + "'");
+    throw InvalidArgument(path + ".front", "'" + front + "' is not perpendicular to up '" + up + "'");
 }
 
 Calibration calibrate(const Strands& strands, const CalibrationOptions& options) {

@@ -24,6 +24,7 @@
 #include <string>
 
 #include "hairfab/core/strands.h"
+#include "hairfab/util/fields.h"
 
 namespace hairfab {
 
@@ -39,7 +40,16 @@ struct CalibrationOptions {
   // front -y; up -z pairs with front +y).
   bool assume_canonical = false;
 
-  void validate() const;
+  template <class Self, class V>
+  static void fields(Self& s, V& v) {
+    v("up", s.up, {.help = "the input's up axis (+x, -x, +y, -y, +z or -z; empty = detect)",
+                   .ref = "Chen et al. sec. 4.1: +y top", .flag = "up"});
+    v("front", s.front, {.help = "the input's front axis (empty = detect)",
+                         .ref = "Chen et al. sec. 4.1: +z front", .flag = "front"});
+    v("assume_canonical", s.assume_canonical, {.help = "do not detect: +y up, +z front unless given"});
+  }
+  // The fields, and: up and front are signed axis names, perpendicular.
+  void validate(const std::string& path = "calibration") const;
 };
 
 struct Calibration {

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <cctype>
 #include <string>
 #include <vector>
 
@@ -133,17 +134,27 @@ TEST(CalibrationTest, RejectsBadOptionsAndInput) {
 // characters standing on the ground plane; ratboy's roots are a strip
 // from the head down the back, no sphere). testhair1 is a ball of fur with
 // no up or front; it only has to calibrate without error.
-TEST(CalibrationTest, RealFiles) {
-  for (const char* name : {"harolongo.data", "sintel.tfx", "ratboy_mohawk.tfx"}) {
-    if (!std::filesystem::exists(testing::shared_data(name))) continue;
-    SCOPED_TRACE(name);
-    const Calibration c = calibrate(io::read_strands(testing::shared_data(name)));
-    EXPECT_EQ(c.up, "+y");
-    EXPECT_EQ(c.front, "+z");
-  }
-  if (std::filesystem::exists(testing::shared_data("testhair1.tfx"))) {
-    EXPECT_NO_THROW(calibrate(io::read_strands(testing::shared_data("testhair1.tfx"))));
-  }
+class RealFileCalibration : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(RealFileCalibration, IsYUpWithTheFaceAlongZ) {
+  HAIRFAB_REQUIRE_SHARED_DATA(GetParam());
+  const Calibration c = calibrate(io::read_strands(testing::shared_data(GetParam())));
+  EXPECT_EQ(c.up, "+y");
+  EXPECT_EQ(c.front, "+z");
+}
+
+INSTANTIATE_TEST_SUITE_P(Files, RealFileCalibration,
+                         ::testing::Values("harolongo.data", "sintel.tfx", "ratboy_mohawk.tfx"),
+                         [](const auto& info) {
+                           std::string name = info.param;
+                           for (char& ch : name)
+                             if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+                           return name;
+                         });
+
+TEST(CalibrationTest, BallOfFurCalibratesWithoutError) {
+  HAIRFAB_REQUIRE_SHARED_DATA("testhair1.tfx");
+  EXPECT_NO_THROW(calibrate(io::read_strands(testing::shared_data("testhair1.tfx"))));
 }
 
 }  // namespace

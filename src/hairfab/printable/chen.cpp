@@ -9,6 +9,7 @@
 #include "hairfab/strands/quickbundles.h"
 #include "hairfab/util/error.h"
 #include "hairfab/util/log.h"
+#include "hairfab/util/options.h"
 
 namespace hairfab {
 namespace {
@@ -39,21 +40,19 @@ TriMesh rotate_mesh(const TriMesh& mesh, const Eigen::Matrix3f& rotation) {
 
 }  // namespace
 
-void ChenOptions::validate() const {
+void ChenOptions::validate(const std::string& path) const {
+  validate_fields(*this, path);
   if (filter_clusters > 0 && filter_feature_points < 2)
-    throw InvalidArgument("filter_feature_points",
-                          "must be >= 2, got " + std::to_string(filter_feature_points));
-  if (!(filter_sigma >= 0) || !std::isfinite(filter_sigma))
-    throw InvalidArgument("filter_sigma",
-                          "must be finite and >= 0, got " + std::to_string(filter_sigma));
-  calibration.validate();
-  contour.validate();
-  scalp_offset.validate();
-  poisson.validate();
+    throw InvalidArgument(path + ".filter_feature_points",
+                          "must be >= 2 when filtering (filter_clusters > 0), got " +
+                              std::to_string(filter_feature_points),
+                          InvalidArgument::kSentence);
+  calibration.validate(path + ".calibration");
+  poisson.validate(path + ".poisson");
 }
 
 TriMesh reconstruct_chen(const Strands& input, const TriMesh* head, const ChenOptions& options,
-                         ChenStats* stats, StageTimes* times) {
+                         ChenStats* stats, Report* run) {
   options.validate();
   if (input.empty()) throw InvalidData("strands: the hairstyle has no strands");
   // Only the geometry matters here (attributes are not used), so no full
@@ -82,7 +81,7 @@ TriMesh reconstruct_chen(const Strands& input, const TriMesh* head, const ChenOp
   // the filter's threshold sigma N / C falls below one strand: it would
   // keep everything at the cost of a clustering, or drop real hair.
   {
-    ScopedStage stage(times, "filter");
+    ScopedStage stage(run, "filter");
     const std::size_t c = options.filter_clusters;
     if (c > 0 && strands.num_strands() >= 2 * c) {
       QuickBundlesCountOptions qo;
@@ -102,7 +101,7 @@ TriMesh reconstruct_chen(const Strands& input, const TriMesh* head, const ChenOp
   // Algorithm 1 line 2: canonical frame (+y up, +z front).
   std::optional<TriMesh> calibrated_head;
   {
-    ScopedStage stage(times, "calibrate");
+    ScopedStage stage(run, "calibrate");
     st.calibration = calibrate(strands, options.calibration);
     strands = rotate_strands(strands, st.calibration.rotation);
     if (head) calibrated_head = rotate_mesh(*head, st.calibration.rotation);
@@ -110,7 +109,7 @@ TriMesh reconstruct_chen(const Strands& input, const TriMesh* head, const ChenOp
 
   OrientedPoints points;
   {
-    ScopedStage stage(times, "contour");
+    ScopedStage stage(run, "contour");
     ContourResult contour = extract_contour_points(strands, options.contour);
     log_debug("chen: ", contour.contour.size(), " contour points of ", contour.candidate_points,
               " (|B_i| = ", contour.boundary_points[0], ", ", contour.boundary_points[1], ", ",
@@ -119,13 +118,13 @@ TriMesh reconstruct_chen(const Strands& input, const TriMesh* head, const ChenOp
     st.contour_points = points.size();
   }
   {
-    ScopedStage stage(times, "scalp_offset");
+    ScopedStage stage(run, "scalp_offset");
     compensate_scalp_offset(points, strands, calibrated_head ? &*calibrated_head : nullptr,
                             options.scalp_offset);
   }
   TriMesh mesh;
   {
-    ScopedStage stage(times, "poisson");
+    ScopedStage stage(run, "poisson");
     mesh = screened_poisson(points, input.unit, options.poisson);
   }
   // Back to the input's frame (a rotation keeps the faces outward).

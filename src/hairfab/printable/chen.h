@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstddef>
+#include <string>
 
 #include "hairfab/core/strands.h"
 #include "hairfab/core/trimesh.h"
@@ -14,7 +15,8 @@
 #include "hairfab/printable/contour_points.h"
 #include "hairfab/printable/poisson.h"
 #include "hairfab/printable/scalp_offset.h"
-#include "hairfab/printable/stage_times.h"
+#include "hairfab/util/fields.h"
+#include "hairfab/util/report.h"
 
 namespace hairfab {
 
@@ -29,22 +31,49 @@ struct ChenOptions {
   ScalpOffsetOptions scalp_offset;
   PoissonOptions poisson;
 
-  void validate() const;
+  template <class Self, class V>
+  static void fields(Self& s, V& v) {
+    v("filter_feature_points", s.filter_feature_points,
+      {.help = "QuickBundles feature points K per strand (>= 2 when filtering)", .ref = "Chen et al. sec. 4.1: K = 5"});
+    v("filter_clusters", s.filter_clusters,
+      {.help = "QuickBundles clusters C of the strand filter (0 = no filtering)",
+       .ref = "Chen et al. sec. 4.1: C = 400 for ~10k strands"});
+    v("filter_sigma", s.filter_sigma,
+      {.min = 0, .help = "drop clusters with W_c <= sigma N / C", .ref = "Chen et al. eq. 1: sigma = 0.2"});
+    v("calibration", s.calibration);
+    v("contour", s.contour);
+    v("scalp_offset", s.scalp_offset);
+    v("poisson", s.poisson);
+  }
+  // The fields (nested ones included), and K >= 2 when filtering.
+  void validate(const std::string& path = "chen") const;
 };
 
+// What reconstruct_chen did (PrintableReport::chen).
 struct ChenStats {
   std::size_t input_strands = 0;
   std::size_t filtered_strands = 0;  // kept by eq. 1
   std::size_t contour_points = 0;
   Calibration calibration;
+
+  template <class Self, class V>
+  static void fields(Self& s, V& v) {
+    v("input_strands", s.input_strands);
+    v("filtered_strands", s.filtered_strands);
+    v("contour_points", s.contour_points);
+    v("calibration_up", s.calibration.up);
+    v("calibration_front", s.calibration.front);
+    v("calibration_detected", s.calibration.detected);
+  }
 };
 
 // Poisson surface of the hairstyle, in the input's frame and unit (the
 // calibration is undone), closed but not yet remeshed or repaired. head: the
-// head mesh in the strands' frame and unit, or null. Stage times are
-// appended to *times. Throws InvalidArgument for bad options and InvalidData
+// head mesh in the strands' frame and unit, or null. Stage times (filter,
+// calibrate, contour, scalp_offset, poisson) are appended to run->stages.
+// Throws InvalidArgument for bad options and InvalidData
 // for unusable strands (empty, all degenerate, NaN).
 TriMesh reconstruct_chen(const Strands& strands, const TriMesh* head, const ChenOptions& options,
-                         ChenStats* stats = nullptr, StageTimes* times = nullptr);
+                         ChenStats* stats = nullptr, Report* run = nullptr);
 
 }  // namespace hairfab

@@ -52,8 +52,8 @@ TEST(ChenTest, GeneratedHairstyleGivesClosedSurfaceAroundTheStrands) {
   const Strands s = hairstyle();
   const TriMesh head_mesh = head().mesh(24);
   ChenStats stats;
-  StageTimes times;
-  const TriMesh m = reconstruct_chen(s, &head_mesh, fast_options(), &stats, &times);
+  Report run;
+  const TriMesh m = reconstruct_chen(s, &head_mesh, fast_options(), &stats, &run);
   EXPECT_EQ(m.unit, s.unit);
   const MeshTopology topo(m);
   EXPECT_EQ(topo.num_boundary_edges(), 0u);
@@ -68,9 +68,9 @@ TEST(ChenTest, GeneratedHairstyleGivesClosedSurfaceAroundTheStrands) {
   EXPECT_EQ(stats.calibration.up, "+y");
   EXPECT_EQ(stats.calibration.front, "+z");
   std::vector<std::string> names;
-  for (const auto& [name, seconds] : times) {
-    names.push_back(name);
-    EXPECT_GE(seconds, 0.0);
+  for (const StageTime& stage : run.stages) {
+    names.push_back(stage.name);
+    EXPECT_GE(stage.seconds, 0.0);
   }
   EXPECT_EQ(names,
             (std::vector<std::string>{"filter", "calibrate", "contour", "scalp_offset", "poisson"}));

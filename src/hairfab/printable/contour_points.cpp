@@ -36,6 +36,7 @@
 #include "hairfab/strands/resample.h"
 #include "hairfab/util/disjoint_sets.h"
 #include "hairfab/util/error.h"
+#include "hairfab/util/options.h"
 #include "hairfab/util/parallel.h"
 
 namespace hairfab {
@@ -51,15 +52,10 @@ using Point = K::Point_3;
 constexpr std::uint32_t kInfiniteCell = std::numeric_limits<std::uint32_t>::max();
 
 
-// Boundary of one cluster's alpha shape: indices (into the resampled
-// points) of its boundary vertices and their area-weighted outward normals.
-struct ClusterBoundary {
-  std::vector<std::uint32_t> points;
-  std::vector<Vec3f> normals;
-};
+}  // namespace
 
-// Alpha shape boundary of the points `members` (indices into `points`).
-// Empty when the points span less than 3 dimensions.
+namespace detail {
+
 ClusterBoundary cluster_boundary(const std::vector<Vec3f>& points,
                                  const std::vector<std::uint32_t>& members, double alpha_scale) {
   ClusterBoundary out;
@@ -135,6 +131,7 @@ ClusterBoundary cluster_boundary(const std::vector<Vec3f>& points,
     }
   }
   const double threshold = optimal * alpha_scale;
+  out.alpha = threshold;
 
   // Boundary facets: interior cell on one side, exterior (or infinite) on
   // the other; the facet normal points into the exterior cell. Vertex
@@ -170,6 +167,10 @@ ClusterBoundary cluster_boundary(const std::vector<Vec3f>& points,
   return out;
 }
 
+}  // namespace detail
+
+namespace {
+
 // Copy of the strands with coordinate `axis` set to zero (projection onto
 // the plane of the two other axes).
 Strands project(const Strands& strands, int axis) {
@@ -183,22 +184,7 @@ Strands project(const Strands& strands, int axis) {
 
 }  // namespace
 
-void ContourOptions::validate() const {
-  if (clusters_3d < 1) throw InvalidArgument("clusters_3d", "must be >= 1");
-  if (clusters_xz < 1) throw InvalidArgument("clusters_xz", "must be >= 1");
-  if (clusters_xy < 1) throw InvalidArgument("clusters_xy", "must be >= 1");
-  if (!(point_spacing >= 0) || !std::isfinite(point_spacing))
-    throw InvalidArgument("point_spacing", "must be finite and >= 0, got " +
-                                               std::to_string(point_spacing));
-  if (target_points < 1000)
-    throw InvalidArgument("target_points", "must be >= 1000, got " + std::to_string(target_points));
-  if (!(alpha_scale > 0) || !std::isfinite(alpha_scale))
-    throw InvalidArgument("alpha_scale", "must be finite and > 0, got " +
-                                             std::to_string(alpha_scale));
-  if (!(min_normal_agreement >= 0 && min_normal_agreement <= 1))
-    throw InvalidArgument("min_normal_agreement",
-                          "must be in [0, 1], got " + std::to_string(min_normal_agreement));
-}
+void ContourOptions::validate(const std::string& path) const { validate_fields(*this, path); }
 
 ContourResult extract_contour_points(const Strands& calibrated, const ContourOptions& options) {
   options.validate();
@@ -270,8 +256,8 @@ ContourResult extract_contour_points(const Strands& calibrated, const ContourOpt
   parallel_for(
       0, tasks.size(),
       [&](std::size_t t) {
-        const ClusterBoundary b =
-            cluster_boundary(strands.points, tasks[t].members, options.alpha_scale);
+        const detail::ClusterBoundary b =
+            detail::cluster_boundary(strands.points, tasks[t].members, options.alpha_scale);
         const int i = tasks[t].clustering;
         for (std::size_t k = 0; k < b.points.size(); ++k) {
           normals[i][b.points[k]] = b.normals[k];

@@ -28,9 +28,11 @@
 
 #include <array>
 #include <cstddef>
+#include <string>
 #include <vector>
 
 #include "hairfab/core/strands.h"
+#include "hairfab/util/fields.h"
 
 namespace hairfab {
 
@@ -42,26 +44,42 @@ struct OrientedPoints {
 };
 
 struct ContourOptions {
-  std::size_t clusters_3d = 15;  // C_0, Chen et al.: "usually in [10, 20]"; >= 1
-  std::size_t clusters_xz = 7;   // C_1, Chen et al.: [4, 10]; >= 1
-  std::size_t clusters_xy = 7;   // C_2, Chen et al.: [4, 10]; >= 1
+  std::size_t clusters_3d = 15;  // C_0, Chen et al.: "usually in [10, 20]"
+  std::size_t clusters_xz = 7;   // C_1, Chen et al.: [4, 10]
+  std::size_t clusters_xy = 7;   // C_2, Chen et al.: [4, 10]
   // Strand resampling before the alpha shapes, in strand units; 0 = auto:
   // the coarser of (bounding-box diagonal / 300) and (total strand length /
   // target_points). Not in the paper (speed: the three sets of alpha shapes
   // cost ~10 us per candidate point on one core, dominated by the Delaunay
-  // triangulations). >= 0.
+  // triangulations).
   double point_spacing = 0.0;
-  // Candidate point budget of the auto spacing (~2 s on 2 cores at 150k);
-  // >= 1000.
+  // Candidate point budget of the auto spacing (~2 s on 2 cores at 150k).
   std::size_t target_points = 150000;
   // Multiplies each cluster's optimal alpha (1 = Xu & Harada's choice);
-  // larger gives smoother, more closed cluster surfaces. > 0.
+  // larger gives smoother, more closed cluster surfaces.
   double alpha_scale = 1.0;
   // Mean of the three unit normals must be at least this long to keep a
-  // point; [0, 1].
+  // point.
   double min_normal_agreement = 0.3;
 
-  void validate() const;
+  template <class Self, class V>
+  static void fields(Self& s, V& v) {
+    v("clusters_3d", s.clusters_3d, {.min = 1, .help = "QuickBundles clusters C_0 of the 3D strands",
+                                     .ref = "Chen et al. Alg. 1: usually in [10, 20]"});
+    v("clusters_xz", s.clusters_xz, {.min = 1, .help = "clusters C_1 of the xz projections",
+                                     .ref = "Chen et al. Alg. 1: [4, 10]"});
+    v("clusters_xy", s.clusters_xy, {.min = 1, .help = "clusters C_2 of the xy projections",
+                                     .ref = "Chen et al. Alg. 1: [4, 10]"});
+    v("point_spacing", s.point_spacing,
+      {.min = 0, .help = "strand resampling before the alpha shapes, in strand units (0 = auto)"});
+    v("target_points", s.target_points, {.min = 1000, .help = "candidate point budget of the auto spacing"});
+    v("alpha_scale", s.alpha_scale, {.min = 0, .min_exclusive = true,
+                                     .help = "multiplies each cluster's optimal alpha",
+                                     .ref = "Xu & Harada's automatic alpha (Chen et al. [26]): 1"});
+    v("min_normal_agreement", s.min_normal_agreement,
+      {.min = 0, .max = 1, .help = "a contour point's mean of three unit normals must be this long"});
+  }
+  void validate(const std::string& path = "contour") const;
 };
 
 struct ContourResult {
@@ -74,5 +92,24 @@ struct ContourResult {
 // are empty or too few to form any alpha shape.
 ContourResult extract_contour_points(const Strands& calibrated,
                                      const ContourOptions& options = {});
+
+namespace detail {
+
+// Boundary of one cluster's alpha shape (exposed for the test against
+// CGAL's Alpha_shape_3): indices (into `points`) of its boundary vertices,
+// by ascending position in `members`, their area-weighted outward normals,
+// and the alpha used (Xu & Harada's optimal alpha x alpha_scale; 0 when
+// there is no shape).
+struct ClusterBoundary {
+  std::vector<std::uint32_t> points;
+  std::vector<Vec3f> normals;
+  double alpha = 0;
+};
+// The alpha shape boundary of the points `members` (indices into
+// `points`). Empty when the points span less than 3 dimensions.
+ClusterBoundary cluster_boundary(const std::vector<Vec3f>& points,
+                                 const std::vector<std::uint32_t>& members, double alpha_scale);
+
+}  // namespace detail
 
 }  // namespace hairfab

@@ -2,25 +2,50 @@
 // triangle mesh with a per-vertex direction field (Chen et al., and the
 // methods hairfab compares it with).
 //
-// Stages: reconstruct (method `chen`: Chen et al. section 4; `wrap`: alpha
-// wrapping with an offset; `voxel`, `sdf`: the baselines of Chen et al.
-// Fig. 9) -> repair -> re-wrap (alpha wrap of the reconstruction, only when
-// repair leaves non-manifold or self-intersecting parts) -> optional union
-// with the head -> isotropic remeshing to the target face count (Chen et
-// al. section 4.2; repaired, retried with shorter edges, or skipped when it
-// breaks the surface) -> direction field (Chen et al. section 5) ->
-// printability check at print size -> fidelity metrics. The output is never
-// returned unless it passes check_printability: the pipeline repairs, and
-// otherwise throws NotPrintableError with the failed checks.
+// Stages (printable_stages.h, one function each, run in this order):
+// input (drop unusable strands, print scale) -> reconstruct (method `chen`:
+// Chen et al. section 4; `wrap`: alpha wrapping with an offset; `voxel`,
+// `sdf`: the baselines of Chen et al. Fig. 9) -> repair -> re-wrap (alpha
+// wrap of the reconstruction, only when repair leaves non-manifold or
+// self-intersecting parts) -> optional union with the head -> isotropic
+// remeshing to the target face count (Chen et al. section 4.2; folds removed
+// locally or repaired, retried with shorter edges, or skipped when it breaks
+// the surface) -> direction field (Chen et al. section 5) -> printability
+// check at print size -> fidelity metrics. The output is never returned
+// unless it passes check_printability: the pipeline repairs, and otherwise
+// throws NotPrintableError with the failed checks. `wrap` results that fail
+// only the thickness check run once more with a 1.5x offset; the first
+// run's stages are then kept with the prefix "first_" ("first_wrap", ...),
+// its events before the "wrap.thin_retry" event.
 //
 // Print size: the bounding-box height (y extent) of the hairstyle, or of
 // hair and head together with merge_head, is print_height_mm; thickness is
 // checked and the wrap's alpha/offset are chosen at that scale.
+//
+// Events (PrintableReport::run.events; codes are stable, tests and callers
+// branch on them, never on text; fields in braces, lengths in mesh units
+// unless the name says mm):
+//   input.dropped_strands {count}          strands with < 2 distinct points left out
+//   repair.defects_left {problems}         repair left topology defects (a re-wrap follows)
+//   rewrap.applied {alpha, offset, reason} the reconstruction was re-wrapped; reason: open,
+//                                          non_manifold, not_oriented, negative_volume,
+//                                          self_intersections or no_faces
+//   remesh.failed {attempt, edge, error}   the remesher refused the surface
+//   remesh.folds_removed {attempt, pairs}  folded face pairs fixed locally
+//   remesh.repaired {attempt, problems}    the remeshed surface needed the full repair
+//   remesh.defects_left {attempt, problems} attempt rejected (a finer one may follow)
+//   remesh.applied {attempt, edge, faces}  the remeshed surface was kept
+//   remesh.kept_original                   every attempt failed: the surface before remeshing
+//   wrap.thin_retry {offset_mm, thin_fraction} wrap failed only thickness: run again thicker
+// Counters: remesh_attempts, output_faces, output_vertices. Metrics (with
+// measure): mean_distance_mm, std_distance_mm, hausdorff_mm at print size.
 #pragma once
 
+#include <array>
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 
 #include "hairfab/core/strands.h"
 #include "hairfab/core/trimesh.h"
@@ -31,16 +56,29 @@
 #include "hairfab/printable/chen.h"
 #include "hairfab/printable/metrics.h"
 #include "hairfab/printable/sdf_baseline.h"
-#include "hairfab/printable/stage_times.h"
 #include "hairfab/printable/voxel_baseline.h"
 #include "hairfab/util/error.h"
+#include "hairfab/util/fields.h"
+#include "hairfab/util/report.h"
 
 namespace hairfab {
 
 enum class PrintableMethod { kChen, kWrap, kVoxel, kSdf };
 
-std::string_view method_name(PrintableMethod method);  // "chen", "wrap", "voxel", "sdf"
-std::optional<PrintableMethod> parse_method(std::string_view name);
+template <>
+struct EnumNames<PrintableMethod> {
+  static constexpr std::array<std::pair<PrintableMethod, std::string_view>, 4> kNames{
+      {{PrintableMethod::kChen, "chen"},
+       {PrintableMethod::kWrap, "wrap"},
+       {PrintableMethod::kVoxel, "voxel"},
+       {PrintableMethod::kSdf, "sdf"}}};
+};
+
+// "chen", "wrap", "voxel", "sdf" (EnumNames<PrintableMethod>).
+inline std::string_view method_name(PrintableMethod method) { return enum_name(method); }
+inline std::optional<PrintableMethod> parse_method(std::string_view name) {
+  return parse_enum<PrintableMethod>(name);
+}
 
 struct PrintableOptions {
   PrintableMethod method = PrintableMethod::kChen;
@@ -52,13 +90,13 @@ struct PrintableOptions {
   bool remesh = true;
   RemeshOptions remeshing;
   // Target edge length in mm at print size; > 0 overrides
-  // remeshing.target_faces / target_edge_length. >= 0.
+  // remeshing.target_faces / target_edge_length.
   double remesh_edge_mm = 0.0;
   MeshRepairOptions repair;
   // Print size (see above) and the thickness criteria of the final check.
-  double print_height_mm = 200.0;  // Chen et al.'s sculptures are ~20 cm high; > 0
-  double min_wall_mm = 0.8;        // > 0
-  double max_thin_fraction = 0.05;  // [0, 1]
+  double print_height_mm = 200.0;  // Chen et al.'s sculptures are ~20 cm high
+  double min_wall_mm = 0.8;
+  double max_thin_fraction = 0.05;
   bool check_thickness = true;
   // wrap: when the result fails only the thickness check (sparse hair,
   // tubes), wrap once more with a 1.5x offset before failing.
@@ -69,7 +107,39 @@ struct PrintableOptions {
   bool measure = true;
   FidelityOptions fidelity{.max_strand_points = 100'000};
 
-  // Throws InvalidArgument naming the field (nested options included).
+  template <class Self, class V>
+  static void fields(Self& s, V& v) {
+    v("method", s.method, {.help = "chen (Chen et al.), wrap (alpha wrap), voxel or sdf (baselines)",
+                           .ref = "Chen et al.; baselines of Fig. 9", .flag = "method"});
+    v("chen", s.chen);
+    v("wrap", s.wrap);
+    v("voxel", s.voxel);
+    v("sdf", s.sdf);
+    v("remesh", s.remesh, {.help = "remesh isotropically (off: keep the reconstruction's own triangles)",
+                           .flag = "no-remesh"});
+    v("remeshing", s.remeshing);
+    v("remesh_edge_mm", s.remesh_edge_mm,
+      {.min = 0, .unit = "mm", .help = "target edge length at print size instead of a face count (0 = use the faces)",
+       .flag = "edge"});
+    v("repair", s.repair);
+    v("print_height_mm", s.print_height_mm,
+      {.min = 0, .min_exclusive = true, .unit = "mm",
+       .help = "print height of the hairstyle (y extent; of hair and head with merge_head)",
+       .ref = "Chen et al. sec. 5: ~20 cm sculptures", .flag = "height"});
+    v("min_wall_mm", s.min_wall_mm,
+      {.min = 0, .min_exclusive = true, .unit = "mm", .help = "thinnest printable wall at print size",
+       .ref = "common minimum of resin and FDM print services", .flag = "min-wall"});
+    v("max_thin_fraction", s.max_thin_fraction,
+      {.min = 0, .max = 1, .help = "largest area fraction allowed below the minimum wall", .flag = "max-thin"});
+    v("check_thickness", s.check_thickness, {.help = "check the wall thickness at print size", .flag = "no-thickness"});
+    v("wrap_thin_retry", s.wrap_thin_retry,
+      {.help = "wrap: wrap once more with a 1.5x offset when only the thickness check fails"});
+    v("merge_head", s.merge_head, {.help = "unite hair and (closed) head into one solid", .flag = "merge-head"});
+    v("measure", s.measure, {.help = "compute the fidelity metrics against the strands"});
+    v("fidelity", s.fidelity);
+  }
+  // Throws InvalidArgument naming the field by its dotted path (nested
+  // options included): the declared ranges plus the nested cross-field rules.
   void validate() const;
 };
 
@@ -84,9 +154,35 @@ struct PrintableReport {
   MeshRepairReport repair;
   PrintabilityReport check;           // of the returned mesh
   std::optional<FidelityMetrics> fidelity;
-  StageTimes stages;
+  // Stage timings (in the order they ran), counters, metrics and events
+  // (codes above).
+  Report run;
   double total_seconds = 0;
-  std::vector<std::string> notes;     // what the pipeline did on the way
+  // The options as run: "auto" values resolved (the wrap offset), the
+  // thicker offset after a wrap.thin_retry.
+  PrintableOptions options;
+
+  // JSON (hairfab printable --report): the run's stages, counters, metrics
+  // and events appear at the top level.
+  template <class Self, class V>
+  static void fields(Self& s, V& v) {
+    v("method", s.method);
+    v("input_strands", s.input_strands);
+    v("input_points", s.input_points);
+    v("used_strands", s.used_strands);
+    v("mm_per_unit", s.mm_per_unit);
+    v("chen", s.chen);
+    v("reconstructed_faces", s.reconstructed_faces);
+    v("repair", s.repair);
+    v("check", s.check);
+    v("fidelity", s.fidelity);
+    v("stages", s.run.stages);
+    v("counters", s.run.counters);
+    v("metrics", s.run.metrics);
+    v("events", s.run.events);
+    v("total_seconds", s.total_seconds, {.unit = "s"});
+    v("options", s.options);
+  }
 };
 
 // The output did not pass check_printability, even after repair.

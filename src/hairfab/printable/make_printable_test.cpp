@@ -3,12 +3,19 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
+#include <map>
+#include <set>
+#include <string>
+#include <string_view>
 
 #include "hairfab/core/mesh_topology.h"
 #include "hairfab/spatial/parametric_head.h"
 #include "hairfab/strands/hairstyle_generator.h"
 #include "hairfab/testing/hairstyles.h"
 #include "hairfab/testing/testing.h"
+#include "hairfab/util/json.h"
+#include "hairfab/util/options.h"
 
 namespace hairfab {
 namespace {
@@ -22,6 +29,17 @@ PrintableOptions fast_options(PrintableMethod method) {
   o.method = method;
   o.remeshing.target_faces = 20'000;
   return o;
+}
+
+// The last event with this code of the run that produced the mesh (after
+// a wrap.thin_retry, the events before it belong to the first run).
+const ReportEvent* last_run_event(const PrintableReport& r, std::string_view code) {
+  const ReportEvent* found = nullptr;
+  for (const ReportEvent& e : r.run.events) {
+    if (e.code == "wrap.thin_retry") found = nullptr;
+    if (e.code == code) found = &e;
+  }
+  return found;
 }
 
 void expect_printable(const TriMesh& mesh) {
@@ -45,8 +63,12 @@ TEST_P(EveryMethod, GivesAPrintableMeshWithADirectionField) {
   // Remeshed to about the target face count (or, when remeshing broke the
   // surface, 1/0.8^2 of it: the retry with shorter edges), unless the
   // pipeline said it kept the unremeshed surface.
-  const bool kept = !report.notes.empty() && report.notes.back() == "kept the surface before remeshing";
-  if (!kept) {
+  const ReportEvent* applied = last_run_event(report, "remesh.applied");
+  if (last_run_event(report, "remesh.kept_original")) {
+    EXPECT_EQ(applied, nullptr);
+  } else {
+    ASSERT_NE(applied, nullptr);
+    EXPECT_EQ(applied->number("faces"), double(mesh.num_faces()));
     EXPECT_GE(mesh.num_faces(), 15'000u);
     EXPECT_LE(mesh.num_faces(), 33'000u);
   }
@@ -57,9 +79,13 @@ TEST_P(EveryMethod, GivesAPrintableMeshWithADirectionField) {
   ASSERT_TRUE(report.fidelity.has_value());
   EXPECT_LT(report.fidelity->mean_distance, 2.0);  // cm
   EXPECT_GT(report.fidelity->direction_agreement, 0.5);
-  EXPECT_FALSE(report.stages.empty());
+  EXPECT_FALSE(report.run.stages.empty());
+  EXPECT_EQ(report.run.counter("output_faces"), std::int64_t(mesh.num_faces()));
   EXPECT_GT(report.total_seconds, 0);
   EXPECT_GT(report.mm_per_unit, 0);
+  // The report echoes the options as run, auto values resolved.
+  ASSERT_TRUE(report.options.wrap.offset_mm.has_value());
+  EXPECT_DOUBLE_EQ(*report.options.wrap.offset_mm, kWrapOffsetPerWall * report.options.min_wall_mm);
 }
 
 INSTANTIATE_TEST_SUITE_P(Methods, EveryMethod,
@@ -89,6 +115,112 @@ TEST(MakePrintable, MethodNamesRoundTrip) {
                             PrintableMethod::kSdf})
     EXPECT_EQ(parse_method(method_name(m)), m);
   EXPECT_FALSE(parse_method("poisson").has_value());
+  EXPECT_EQ(enum_choices<PrintableMethod>(), "chen, wrap, voxel or sdf");
+}
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InvalidArgument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(PrintableOptionsTest, ErrorsNameTheDottedPath) {
+  EXPECT_NO_THROW(PrintableOptions{}.validate());
+  PrintableOptions o;
+  o.chen.poisson.depth = 14;
+  EXPECT_EQ(error_of([&] { o.validate(); }), "chen.poisson.depth must be in [5, 12], got 14");
+  o = {};
+  o.chen.calibration.up = "sideways";
+  EXPECT_EQ(error_of([&] { o.validate(); }).rfind("chen.calibration.up: 'sideways'", 0), 0u);
+  o = {};
+  o.voxel.iso = 1;  // the range says [0, 1] with 0 excluded; the rule says < 1
+  EXPECT_EQ(error_of([&] { o.validate(); }), "voxel.iso must be < 1, got 1");
+  o = {};
+  o.chen.poisson.trim_density_quantile = 1;
+  EXPECT_EQ(error_of([&] { o.validate(); }), "chen.poisson.trim_density_quantile must be < 1, got 1");
+  o = {};
+  o.chen.filter_feature_points = 1;
+  EXPECT_NE(error_of([&] { o.validate(); }).find("chen.filter_feature_points"), std::string::npos);
+  o.chen.filter_clusters = 0;  // K only matters when filtering
+  EXPECT_NO_THROW(o.validate());
+  o = {};
+  o.wrap.offset_mm = 0;
+  EXPECT_EQ(error_of([&] { o.validate(); }), "wrap.offset_mm must be > 0, got 0");
+  o = {};
+  o.remeshing.target_faces = 5;
+  EXPECT_EQ(error_of([&] { o.validate(); }), "remeshing.target_faces must be in [100, 10000000], got 5");
+  o = {};
+  o.max_thin_fraction = 2;
+  EXPECT_EQ(error_of([&] { o.validate(); }), "max_thin_fraction must be in [0, 1], got 2");
+  o = {};
+  o.print_height_mm = std::nan("");
+  EXPECT_EQ(error_of([&] { o.validate(); }), "print_height_mm must be a number, got nan");
+}
+
+TEST(PrintableOptionsTest, EveryFieldIsDeclaredWithHelpAndSetByPath) {
+  const std::vector<FieldDescription> fields = describe_fields<PrintableOptions>();
+  std::set<std::string> paths;
+  for (const FieldDescription& f : fields) {
+    EXPECT_TRUE(paths.insert(f.path).second) << "declared twice: " << f.path;
+    EXPECT_FALSE(f.info.help.empty()) << f.path << " has no help";
+  }
+  for (const char* path : {"method", "chen.poisson.depth", "chen.calibration.up", "wrap.offset_mm", "remeshing.target_faces",
+                           "repair.min_shell_area_fraction", "fidelity.max_strand_points", "measure"})
+    EXPECT_TRUE(paths.count(path)) << path;
+  // Every flag of today's CLI is a declared field's flag (and only one's).
+  std::map<std::string, std::string> flags;
+  for (const FieldDescription& f : fields) {
+    if (!f.info.flag.empty()) {
+      EXPECT_TRUE(flags.emplace(f.info.flag, f.path).second) << f.info.flag;
+    }
+  }
+  for (const char* flag : {"method", "height", "min-wall", "max-thin", "no-thickness", "alpha", "offset", "faces",
+                           "edge", "no-remesh", "up", "front", "beta", "poisson-depth", "poisson-threads",
+                           "remesh-iterations", "merge-head"})
+    EXPECT_TRUE(flags.count(flag)) << "--" << flag;
+  PrintableOptions o;
+  set_field(o, "chen.poisson.depth", "10");
+  set_field(o, "method", "wrap");
+  set_field(o, "wrap.offset_mm", "1.2");
+  EXPECT_EQ(o.chen.poisson.depth, 10);
+  EXPECT_EQ(o.method, PrintableMethod::kWrap);
+  EXPECT_DOUBLE_EQ(*o.wrap.offset_mm, 1.2);
+  set_field(o, "wrap.offset_mm", "auto");
+  EXPECT_FALSE(o.wrap.offset_mm.has_value());
+  EXPECT_EQ(error_of([&] { set_field(o, "method", "poisson"); }),
+            "method expects chen, wrap, voxel or sdf, got 'poisson'");
+  // JSON round trip of the whole tree (the report's echo, Python's keywords).
+  o.chen.calibration.up = "+z";
+  PrintableOptions back;
+  options_from_json(back, to_json(o));
+  EXPECT_EQ(to_json(back), to_json(o));
+}
+
+TEST(PrintableReportTest, JsonKeepsTheCliKeys) {
+  PrintableReport r;
+  r.method = PrintableMethod::kWrap;
+  r.fidelity = FidelityMetrics{};
+  r.fidelity->mean_reverse = 1.5;
+  r.check.closed = true;
+  r.run.add_event("remesh.kept_original");
+  const Json j = to_json(r);
+  EXPECT_EQ(j["method"], "wrap");
+  EXPECT_TRUE(j["chen"].is_null());
+  EXPECT_EQ(j["check"]["printable"], false);
+  EXPECT_EQ(j["check"]["closed"], true);
+  EXPECT_TRUE(j["check"]["problems"].is_array());
+  EXPECT_FALSE(j["check"].contains("self_intersecting_faces"));
+  EXPECT_TRUE(j["check"]["thin_fraction"].is_null());  // thickness not checked
+  EXPECT_EQ(j["fidelity"]["mean_reverse_distance"], 1.5);
+  EXPECT_TRUE(j["fidelity"]["direction_agreement"].is_null());  // nothing measured (-1)
+  EXPECT_EQ(j["events"][0]["code"], "remesh.kept_original");
+  EXPECT_TRUE(j.contains("stages"));
+  EXPECT_TRUE(j.contains("total_seconds"));
+  EXPECT_EQ(j["options"]["chen"]["poisson"]["depth"], 8);
+  EXPECT_TRUE(j["options"]["wrap"]["offset_mm"].is_null());  // auto until resolved
 }
 
 TEST(MakePrintable, BadInputGetsAClearError) {
@@ -140,6 +272,32 @@ TEST(MakePrintable, SingleStrandIsPrintableOrRefusedClearly) {
   PrintableOptions no_thickness = fast_options(PrintableMethod::kWrap);
   no_thickness.check_thickness = false;
   EXPECT_NO_THROW(expect_printable(make_printable(one, nullptr, no_thickness)));
+}
+
+// One 10 cm strand at 200 mm: its tube is too thin, so the wrap runs again
+// with a 1.5x offset (the report keeps the first run's stages as first_*)
+// and, still too thin for a strand this sparse, fails with the checks.
+TEST(MakePrintable, ThinWrapIsRetriedOnceWithALargerOffset) {
+  Strands one;
+  std::vector<Vec3f> pts;
+  for (int i = 0; i < 20; ++i) pts.emplace_back(0.5f * std::sin(0.4f * i), 10.f - 0.5f * i, 0.f);
+  one.add_strand(pts);
+  PrintableOptions o = fast_options(PrintableMethod::kWrap);
+  o.remeshing.target_faces = 2'000;
+  PrintableReport report;
+  EXPECT_THROW(make_printable(one, nullptr, o, &report), NotPrintableError);
+  ASSERT_EQ(report.run.count_events("wrap.thin_retry"), 1u);
+  const double first_offset = kWrapOffsetPerWall * o.min_wall_mm;
+  EXPECT_DOUBLE_EQ(report.run.find_event("wrap.thin_retry")->number("offset_mm"), 1.5 * first_offset);
+  EXPECT_DOUBLE_EQ(*report.options.wrap.offset_mm, 1.5 * first_offset);
+  EXPECT_GT(report.run.stage_seconds("first_wrap"), 0);
+  EXPECT_GT(report.run.stage_seconds("wrap"), 0);
+  EXPECT_FALSE(report.check.thick_enough);
+  // Without the retry: one run, no first_ stages.
+  o.wrap_thin_retry = false;
+  EXPECT_THROW(make_printable(one, nullptr, o, &report), NotPrintableError);
+  EXPECT_FALSE(report.run.has_event("wrap.thin_retry"));
+  EXPECT_EQ(report.run.stage_seconds("first_wrap"), 0);
 }
 
 }  // namespace

@@ -8,14 +8,12 @@
 #include "hairfab/spatial/mesh_distance.h"
 #include "hairfab/printable/direction_field.h"
 #include "hairfab/util/error.h"
+#include "hairfab/util/options.h"
 #include "hairfab/util/parallel.h"
 
 namespace hairfab {
 
-void FidelityOptions::validate() const {
-  if (!(direction_band > 0) || !std::isfinite(direction_band))
-    throw InvalidArgument("direction_band", "must be finite and > 0");
-}
+void FidelityOptions::validate(const std::string& path) const { validate_fields(*this, path); }
 
 namespace {
 

@@ -14,9 +14,12 @@
 #pragma once
 
 #include <cstddef>
+#include <optional>
+#include <string>
 
 #include "hairfab/core/strands.h"
 #include "hairfab/core/trimesh.h"
+#include "hairfab/util/fields.h"
 
 namespace hairfab {
 
@@ -25,10 +28,18 @@ struct FidelityOptions {
   // 0 = all. Keeps the metric cheap on million-point hairstyles.
   std::size_t max_strand_points = 0;
   // Band for the direction agreement, as a fraction of the strands'
-  // bounding-box diagonal; > 0.
+  // bounding-box diagonal.
   double direction_band = 0.01;
 
-  void validate() const;
+  template <class Self, class V>
+  static void fields(Self& s, V& v) {
+    v("max_strand_points", s.max_strand_points,
+      {.help = "evaluate at most this many strand points, every k-th (0 = all)", .flag = "max-points"});
+    v("direction_band", s.direction_band,
+      {.min = 0, .min_exclusive = true,
+       .help = "strand points within this fraction of the bounding-box diagonal count for the direction agreement"});
+  }
+  void validate(const std::string& path = "fidelity") const;
 };
 
 struct FidelityMetrics {
@@ -44,6 +55,27 @@ struct FidelityMetrics {
   // or no strand point lies within the band.
   double direction_agreement = -1;
   std::size_t direction_samples = 0;
+
+  // JSON keys (hairfab compare --json, the printable report): the reverse
+  // distances are "*_reverse_distance"; direction_agreement is null when
+  // there was nothing to measure.
+  template <class Self, class V>
+  static void fields(Self& s, V& v) {
+    v("strand_points", s.strand_points);
+    v("surface_points", s.surface_points);
+    v("faces", s.faces);
+    v("mean_distance", s.mean_distance, {.help = "strand points to surface, strand units", .ref = "Chen et al. sec. 5"});
+    v("std_distance", s.std_distance, {.ref = "Chen et al. sec. 5, Fig. 10"});
+    v("max_distance", s.max_distance);
+    v("mean_reverse_distance", s.mean_reverse, {.help = "surface vertices to the nearest strand point"});
+    v("std_reverse_distance", s.std_reverse);
+    v("max_reverse_distance", s.max_reverse);
+    v("hausdorff", s.hausdorff);
+    const std::optional<double> agreement =
+        s.direction_agreement >= 0 ? std::optional<double>(s.direction_agreement) : std::nullopt;
+    v("direction_agreement", agreement, {.help = "mean |cos| of strand tangent and direction field"});
+    v("direction_samples", s.direction_samples);
+  }
 };
 
 // Mesh and strands in the same frame and unit. Throws InvalidArgument for

@@ -15,6 +15,7 @@
 
 #include "hairfab/core/mesh_topology.h"
 #include "hairfab/util/error.h"
+#include "hairfab/util/options.h"
 #include "hairfab/util/rng.h"
 
 namespace hairfab {
@@ -43,17 +44,13 @@ struct ArrayEqual {
 
 }  // namespace
 
-void PoissonOptions::validate() const {
-  if (depth < 5 || depth > 12)
-    throw InvalidArgument("depth", "must be in [5, 12], got " + std::to_string(depth));
-  if (!(scale > 1) || !std::isfinite(scale))
-    throw InvalidArgument("scale", "must be finite and > 1, got " + std::to_string(scale));
-  if (!(trim_density_quantile >= 0 && trim_density_quantile < 1))
-    throw InvalidArgument("trim_density_quantile",
-                          "must be in [0, 1), got " + std::to_string(trim_density_quantile));
-  if (!(jitter >= 0) || !std::isfinite(jitter))
-    throw InvalidArgument("jitter", "must be finite and >= 0, got " + std::to_string(jitter));
-  if (threads < 0) throw InvalidArgument("threads", "must be >= 0, got " + std::to_string(threads));
+void PoissonOptions::validate(const std::string& path) const {
+  validate_fields(*this, path);
+  // A range cannot say "< 1": quantile 1 would trim every shell.
+  if (trim_density_quantile >= 1)
+    throw InvalidArgument(path + ".trim_density_quantile",
+                          "must be < 1, got " + detail::format_number(trim_density_quantile),
+                          InvalidArgument::kSentence);
 }
 
 TriMesh screened_poisson(const OrientedPoints& points, LengthUnit unit,

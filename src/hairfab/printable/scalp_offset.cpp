@@ -14,6 +14,7 @@
 #include "hairfab/spatial/mesh_distance.h"
 #include "hairfab/spatial/point_index.h"
 #include "hairfab/util/error.h"
+#include "hairfab/util/options.h"
 #include "hairfab/util/parallel.h"
 
 namespace hairfab {
@@ -83,14 +84,7 @@ std::optional<TriMesh> scalp_faces(const TriMesh& head, const std::vector<Vec3f>
 
 }  // namespace
 
-void ScalpOffsetOptions::validate() const {
-  if (!(beta_fraction >= 0) || !std::isfinite(beta_fraction))
-    throw InvalidArgument("beta_fraction",
-                          "must be finite and >= 0, got " + std::to_string(beta_fraction));
-  if (!(scalp_band_fraction > 0) || !std::isfinite(scalp_band_fraction))
-    throw InvalidArgument("scalp_band_fraction", "must be finite and > 0, got " +
-                                                     std::to_string(scalp_band_fraction));
-}
+void ScalpOffsetOptions::validate(const std::string& path) const { validate_fields(*this, path); }
 
 double scalp_longitudinal_length(const Strands& calibrated) {
   const std::vector<Vec3f> roots = roots_of(calibrated);

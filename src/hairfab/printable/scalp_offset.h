@@ -12,21 +12,33 @@
 // such faces), else the strand roots themselves (as a point set).
 #pragma once
 
+#include <string>
+
 #include "hairfab/core/strands.h"
 #include "hairfab/core/trimesh.h"
 #include "hairfab/printable/contour_points.h"
+#include "hairfab/util/fields.h"
 
 namespace hairfab {
 
 struct ScalpOffsetOptions {
-  double beta_fraction = 0.1;  // beta / scalp longitudinal length (Chen et al.: 1/10); >= 0
+  double beta_fraction = 0.1;  // beta / scalp longitudinal length (Chen et al.: 1/10)
   bool enabled = true;
   // With a head mesh: a face is scalp when a root lies within this fraction
   // of the scalp longitudinal length of it (roots sit on the scalp, up to
-  // the file's precision); > 0.
+  // the file's precision).
   double scalp_band_fraction = 0.05;
 
-  void validate() const;
+  template <class Self, class V>
+  static void fields(Self& s, V& v) {
+    v("beta_fraction", s.beta_fraction,
+      {.min = 0, .help = "scalp offset beta / scalp longitudinal length (0 = none)",
+       .ref = "Chen et al. eq. 2 (1/10)", .flag = "beta"});
+    v("enabled", s.enabled, {.help = "apply the scalp-offset compensation"});
+    v("scalp_band_fraction", s.scalp_band_fraction,
+      {.min = 0, .min_exclusive = true, .help = "head faces within this fraction of the scalp length of a root are scalp"});
+  }
+  void validate(const std::string& path = "scalp_offset") const;
 };
 
 // The scalp's longitudinal length: extent of the roots along z (front-back)

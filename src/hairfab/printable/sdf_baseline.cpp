@@ -32,6 +32,7 @@
 
 #include "hairfab/printable/voxel_baseline.h"
 #include "hairfab/util/error.h"
+#include "hairfab/util/options.h"
 
 namespace hairfab {
 namespace {
@@ -61,20 +62,7 @@ struct Particles {
 
 }  // namespace
 
-void SdfOptions::validate() const {
-  if (!std::isfinite(voxel_size) || voxel_size < 0.0)
-    throw InvalidArgument("voxel_size", "must be finite and >= 0 (0 = auto)");
-  if (!std::isfinite(sample_radius_voxels) || !(sample_radius_voxels >= 1.5))
-    throw InvalidArgument("sample_radius_voxels", "must be finite and >= 1.5");
-  if (sample_radius_voxels > 100.0)
-    throw InvalidArgument("sample_radius_voxels", "must be at most 100 voxels");
-  if (!std::isfinite(sample_spacing_voxels) || !(sample_spacing_voxels > 0.0))
-    throw InvalidArgument("sample_spacing_voxels", "must be finite and > 0");
-  if (!std::isfinite(closing_voxels) || closing_voxels < 0.0)
-    throw InvalidArgument("closing_voxels", "must be finite and >= 0");
-  if (closing_voxels > 100.0)
-    throw InvalidArgument("closing_voxels", "must be at most 100 voxels");
-}
+void SdfOptions::validate(const std::string& path) const { validate_fields(*this, path); }
 
 TriMesh sdf_baseline(const Strands& strands, const SdfOptions& options) {
   options.validate();

@@ -25,6 +25,7 @@
 #include <utility>
 
 #include "hairfab/util/error.h"
+#include "hairfab/util/options.h"
 
 namespace hairfab {
 namespace {
@@ -146,14 +147,12 @@ TriMesh vdb_iso_surface(const openvdb::FloatGrid& grid, double iso, LengthUnit u
 
 }  // namespace detail
 
-void VoxelOptions::validate() const {
-  if (!std::isfinite(voxel_size) || voxel_size < 0.0)
-    throw InvalidArgument("voxel_size", "must be finite and >= 0 (0 = auto)");
-  if (!std::isfinite(blur_sigma_voxels) || !(blur_sigma_voxels > 0.0))
-    throw InvalidArgument("blur_sigma_voxels", "must be finite and > 0");
-  if (blur_sigma_voxels > 100.0)
-    throw InvalidArgument("blur_sigma_voxels", "must be at most 100 voxels");
-  if (!(iso > 0.0 && iso < 1.0)) throw InvalidArgument("iso", "must be in (0, 1)");
+void VoxelOptions::validate(const std::string& path) const {
+  validate_fields(*this, path);
+  // A range cannot say "< 1": at iso 1 nothing but fully covered voxels is inside.
+  if (iso >= 1.0)
+    throw InvalidArgument(path + ".iso", "must be < 1, got " + detail::format_number(iso),
+                          InvalidArgument::kSentence);
 }
 
 TriMesh voxel_baseline(const Strands& strands, const VoxelOptions& options) {

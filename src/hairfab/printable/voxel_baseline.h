@@ -7,22 +7,33 @@
 
 #include <array>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "hairfab/core/strands.h"
 #include "hairfab/core/trimesh.h"
+#include "hairfab/util/fields.h"
 
 namespace hairfab {
 
 struct VoxelOptions {
-  // Voxel edge in strand units; 0 = auto (bounding-box diagonal / 200). >= 0.
+  // Voxel edge in strand units; 0 = auto (bounding-box diagonal / 200).
   double voxel_size = 0.0;
-  // Gaussian blur width in voxels (sigma); > 0.
+  // Gaussian blur width in voxels (sigma).
   double blur_sigma_voxels = 2.0;
   // Iso-value of the blurred occupancy in (0, 1).
   double iso = 0.2;
 
-  void validate() const;
+  template <class Self, class V>
+  static void fields(Self& s, V& v) {
+    v("voxel_size", s.voxel_size, {.min = 0, .help = "voxel edge in strand units (0 = bounding-box diagonal / 200)"});
+    v("blur_sigma_voxels", s.blur_sigma_voxels,
+      {.min = 0, .max = 100, .min_exclusive = true, .help = "Gaussian blur sigma in voxels",
+       .ref = "Chen et al. Fig. 9b (Zhang et al. 2017)"});
+    v("iso", s.iso, {.min = 0, .max = 1, .min_exclusive = true, .help = "iso-value of the blurred occupancy (< 1)"});
+  }
+  // The fields, and iso < 1.
+  void validate(const std::string& path = "voxel") const;
 };
 
 // Closed iso-surface, outward oriented, in the strands' frame and unit.
