@@ -240,7 +240,7 @@ TEST(MeshRepair, OptionsAndInvalidMesh) {
     repair_mesh(make_box_mesh(Vec3f(0, 0, 0), Vec3f(1, 1, 1)), bad);
     ADD_FAILURE() << "no error";
   } catch (const InvalidArgument& e) {
-    EXPECT_EQ(e.option(), "min_shell_area_fraction");
+    EXPECT_EQ(e.option(), "repair.min_shell_area_fraction");
   }
   TriMesh oob = make_box_mesh(Vec3f(0, 0, 0), Vec3f(1, 1, 1));
   oob.faces[0][0] = 99;

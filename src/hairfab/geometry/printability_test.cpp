@@ -240,7 +240,7 @@ TEST(Printability, OptionsValidate) {
     o.validate();
     FAIL() << "no throw";
   } catch (const InvalidArgument& e) {
-    EXPECT_EQ(e.option(), "degenerate_area");
+    EXPECT_EQ(e.option(), "printability.degenerate_area");
   }
   EXPECT_THROW(check_printability(unit_box(), o), InvalidArgument);
   TriMesh bad = unit_box();
@@ -391,7 +391,7 @@ TEST(PrintabilityThickness, OptionsValidate) {
       o.validate();
       ADD_FAILURE() << field << ": no throw";
     } catch (const InvalidArgument& e) {
-      EXPECT_EQ(e.option(), field);
+      EXPECT_EQ(e.option(), "printability." + field);
     }
   };
   for (double h : {-1.0, nan, inf}) expect_bad(thickness_options(h, 0.8), "print_height_mm");

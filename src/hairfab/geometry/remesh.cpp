@@ -100,7 +100,7 @@ TriMesh remesh_isotropic(const TriMesh& mesh, const RemeshOptions& options) {
   // run out of memory.
   const double expected = faces_for_edge_length(area, length);
   if (!(expected <= double(kMaxFaces)))
-    throw InvalidArgument("target_edge_length",
+    throw InvalidArgument("remeshing.target_edge_length",
                           "gives about " + std::to_string(static_cast<long long>(expected)) +
                               " faces on this mesh, more than 10000000");
 

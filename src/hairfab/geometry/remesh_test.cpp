@@ -177,7 +177,7 @@ TEST(Remesh, RejectsBadOptions) {
       remesh_isotropic(in, o);
       ADD_FAILURE() << "no error for " << field;
     } catch (const InvalidArgument& e) {
-      EXPECT_EQ(e.option(), field);
+      EXPECT_EQ(e.option(), "remeshing." + field);
     }
   };
   RemeshOptions o;
