@@ -14,8 +14,8 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(HAIRFAB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(HAIRFAB_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(HAIRFAB_BUILD_BENCH "Build the Google Benchmark programs" ON)
-# OFF until the printable reports declare their fields (issue 9 §2): the
-# module converts them with to_json, and does not compile without them.
+# OFF until the module is built and tested against the printable reports'
+# field declarations (issue 9 §2), which landed after it.
 option(HAIRFAB_BUILD_PYTHON "Build the hairfab Python module (pybind11, numpy)" OFF)
 
 # Where the real hair files live (tests that need them skip when it is absent).
