@@ -16,6 +16,11 @@ check bad_extension 2 'extension' -- "$HF" convert "$T/x.abc" -o "$T/y.data"
 check bad_flag_value 2 'count' -- "$HF" generate -o "$T/g.data" --count 0
 check bad_flag_type 2 'hairfab:' -- "$HF" generate -o "$T/g.data" --count lots
 check bad_style 2 'style' -- "$HF" generate -o "$T/g.data" --style bald
+# Flags, help and --set come from the options' one declaration (docs/options.md).
+check dotted_error 2 'hairstyle.count must be in \[1, 2000000\], got 0' -- "$HF" generate -o "$T/g.data" --count 0
+check help_declared 0 'Number of strands in \[1, 2000000\] \(default 10000\)' -- "$HF" help generate
+check set_unknown 2 'nope is not an option here' -- "$HF" generate -o "$T/g.data" --set nope=1
+check set_range 2 'parametric_head.mesh_resolution must be in \[4, 512\], got 2' -- "$HF" generate -o "$T/g.data" --set parametric_head.mesh_resolution=2
 
 check generate 0 'wrote' -- "$HF" generate --style curly --count 300 --points 24 -o "$T/g.data" --head-out "$T/head.obj"
 check info_strands 0 'strands' -- "$HF" info "$T/g.data"
@@ -27,6 +32,7 @@ for ext in hair tfx bin ply obj npy data; do
 done
 check convert_to_flag 0 '' -- "$HF" convert "$T/g.data" -o "$T/odd.name" --to ply
 check info_from_flag 0 '"num_points": 7200' -- "$HF" info --json --from ply "$T/odd.name"
+check points_per_strand 0 '"num_strands": 2' -- bash -c "printf 'v 0 0 0\nv 1 0 0\nv 2 0 0\nv 0 1 0\nv 1 1 0\nv 2 1 0\n' > '$T/cloud.obj' && '$HF' info --json --points-per-strand 3 '$T/cloud.obj'"
 check convert_mesh 0 'faces' -- "$HF" convert "$T/head.obj" -o "$T/head.3mf"
 check info_3mf 0 'closed_2_manifold +true' -- "$HF" info "$T/head.3mf"
 
@@ -53,6 +59,12 @@ check transform_bad 2 'translate' -- "$HF" transform "$T/g.data" --translate 1,x
 check autofix 0 'autofix' -- "$HF" autofix "$T/g.data" -o "$T/a.data"
 check tubify 0 'faces' -- "$HF" tubify "$T/few.obj" --radius 0.05 -o "$T/tubes.ply"
 check tubify_info 0 'closed_2_manifold +true' -- "$HF" info "$T/tubes.ply"
+# Strands without thickness (OBJ) get a default radius, 0.1% of their size
+# (the README tour's `tubify few.obj --sides 6`): closed tubes, not an error.
+check tubify_default_radius 0 'tube radius 0\.0[0-9]+ ' -- "$HF" tubify "$T/few.obj" --sides 6 -o "$T/tubes_auto.stl"
+check tubify_default_closed 0 'closed_2_manifold +true' -- "$HF" info "$T/tubes_auto.stl"
+check tubify_default_check 0 'printable' -- "$HF" check "$T/tubes_auto.stl" --no-self-intersections
+check tubify_zero_radius 2 '--radius: radius must be > 0, got 0' -- "$HF" tubify "$T/few.obj" --radius 0 -o "$T/x.stl"
 check check_head 0 'printable' -- "$HF" check "$T/head.obj"
 check check_json 0 '"closed": true' -- "$HF" check --json "$T/head.3mf"
 # Overlapping tubes are the naive baseline's failure (Chen Fig. 2b): not printable.
@@ -163,6 +175,11 @@ printf '1 PINHOLE 32 24 30 30 16 12\n' > "$T/scene/cameras.txt"
 printf '1 1 0 0 0 0 0 40 1 front.png\n\n' > "$T/scene/images.txt"
 check render_hair_sun_env_flat 0 'wrote' -- "$HF" render "$T/p.data" --res 24x24 --spp 1 --curve flat --sun 1,1,0 --environment '#202020' -o "$T/rs.png"
 check render_hair_smooth 0 'wrote' -- "$HF" render "$T/p.data" --res 24x24 --spp 1 --curve smooth -o "$T/rc.png"
+# Library defaults are the CLI's: 4 samples per pixel with dual scattering, 16 path-traced.
+check render_auto_spp_dual 0 ', 4 spp' -- "$HF" render "$T/p.data" --res 8x8 -o "$T/ra.png"
+check render_auto_spp_path 0 ', 16 spp' -- "$HF" render "$T/p.data" --res 8x8 --integrator path --bounces 2 -o "$T/ra.png"
+check render_set 0 'wrote' -- "$HF" render "$T/p.data" --res 8x8 --spp 1 --set render.marschner.eta=1.6 --set scene.radius=0.02 -o "$T/rset.png"
+check render_set_bad 2 'render.marschner.eta must be > 1, got 0.5' -- "$HF" render "$T/p.data" --set render.marschner.eta=0.5 -o "$T/x.png"
 check render_bad_curve 2 'curve' -- "$HF" render "$T/p.data" --curve bezier -o "$T/x.png"
 check render_bad_sun 2 '--sun' -- "$HF" render "$T/p.data" --sun 0,0,0 -o "$T/x.png"
 check render_absurd_res 2 '--res' -- "$HF" render "$T/p.data" --res 100000x10 -o "$T/x.png"

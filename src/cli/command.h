@@ -58,10 +58,14 @@ Command make_capture_command();
 
 // Shared flag helpers ------------------------------------------------------
 
-// Input strands with an optional --from format override.
+// Input strands with an optional --from format override, --points-per-strand
+// for point lists without strand structure and --tfx-follow-hairs for the
+// guides of TressFX text files.
 struct StrandInput {
   std::string path;
   std::string from;
+  std::size_t points_per_strand = 0;  // 0: point lists are an error
+  bool tfx_follow_hairs = false;
   void add(CLI::App& app, const std::string& description = "input strand file");
   Strands read() const;
 };

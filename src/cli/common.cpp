@@ -36,10 +36,20 @@ std::optional<io::MeshFormat> mesh_format_flag(const std::string& value, const s
 void StrandInput::add(CLI::App& app, const std::string& description) {
   app.add_option("input", path, description)->required();
   app.add_option("--from", from, "Input format, overriding the extension (data|hair|tfx|bin|ply|obj|npy)");
+  app.add_option("--points-per-strand", points_per_strand,
+                 "PLY/OBJ/NPY point lists without strand structure: consecutive groups of N points "
+                 "form the strands")
+      ->check(CLI::Range(std::size_t{2}, std::size_t{1} << 32));
+  app.add_flag("--tfx-follow-hairs", tfx_follow_hairs,
+               "TressFX text files: grow the header's numFollowHairsPerGuideHair follow hairs "
+               "around each guide strand, as TressFX does");
 }
 
 Strands StrandInput::read() const {
-  return io::read_strands(path, strand_format_flag(from, "--from"));
+  io::StrandReadOptions options;
+  options.points_per_strand = points_per_strand;
+  options.tfx_ascii.grow_follow_hairs = tfx_follow_hairs;
+  return io::read_strands(path, strand_format_flag(from, "--from"), options);
 }
 
 void StrandOutput::add(CLI::App& app, bool required) {

@@ -18,93 +18,70 @@
 #include "hairfab/strands/tubify.h"
 #include "hairfab/util/json.h"
 #include "hairfab/util/timer.h"
+#include "option_flags.h"
 
 namespace hairfab::cli {
 namespace {
 
-struct GenerateFlags {
-  HairstyleOptions hair;
-  std::string style = "straight";
-  std::string head_in, head_out;
-  int head_resolution = 48;
-  // Style overrides: CLI11 cannot bind std::optional<float> directly.
-  float length = 0, gravity = -1, wave_amplitude = -1, wave_length = 0, curl_radius = -1,
-        curl_frequency = -1, frizz = -1, clumping = -1;
+// What `hairfab generate` and `demo` set: the hairstyle and the built-in
+// head it grows on (whose mesh --head-out writes). --set takes their dotted
+// paths (hairstyle.length=30, parametric_head.hairline_front_deg=20).
+struct GenerateSettings {
+  HairstyleOptions hairstyle;
+  ParametricHeadOptions parametric_head;
 
-  void add(CLI::App& app) {
-    app.add_option("--style", style, "straight, wavy, curly, long or short")
-        ->check(CLI::IsMember({"straight", "wavy", "curly", "long", "short"}))
-        ->capture_default_str();
-    app.add_option("--count", hair.count, "Number of strands, in [1, 2000000]")
-        ->capture_default_str();
-    app.add_option("--points", hair.points_per_strand, "Points per strand, in [2, 10000]")
-        ->capture_default_str();
-    app.add_option("--seed", hair.seed, "Random seed (same seed, same hair)")->capture_default_str();
-    app.add_option("--length", length, "Strand length in cm (default: the style's)");
-    app.add_option("--length-variation", hair.length_variation,
-                   "Relative length spread, in [0, 0.95]")
-        ->capture_default_str();
-    app.add_option("--gravity", gravity, "0: strands follow the scalp normal, 1: full droop");
-    app.add_option("--wave-amplitude", wave_amplitude, "Wave amplitude in cm");
-    app.add_option("--wave-length", wave_length, "Wave period along the strand in cm");
-    app.add_option("--curl-radius", curl_radius, "Curl (helix) radius in cm");
-    app.add_option("--curl-frequency", curl_frequency, "Curl turns per 10 cm of strand");
-    app.add_option("--frizz", frizz, "Random per-point jitter in cm");
-    app.add_option("--clumping", clumping, "Pull toward clump guide strands, in [0, 1]");
-    app.add_option("--clumps", hair.num_clumps, "Number of clumps")->capture_default_str();
-    app.add_option("--thickness", hair.thickness, "Fibre diameter in cm")->capture_default_str();
-    app.add_option("--head", head_in, "Grow on this head mesh instead of the built-in head");
-    app.add_option("--head-out", head_out, "Also write the head mesh here (ply|obj|stl|3mf)");
-    app.add_option("--head-resolution", head_resolution,
-                   "Tessellation of the built-in head mesh, in [4, 512]")
-        ->capture_default_str();
-  }
-
-  HairstyleOptions options() const {
-    HairstyleOptions h = hair;
-    h.style = *parse_hair_style(style);
-    if (length != 0) h.length = length;
-    if (gravity >= 0) h.gravity = gravity;
-    if (wave_amplitude >= 0) h.wave_amplitude = wave_amplitude;
-    if (wave_length != 0) h.wave_length = wave_length;
-    if (curl_radius >= 0) h.curl_radius = curl_radius;
-    if (curl_frequency >= 0) h.curl_frequency = curl_frequency;
-    if (frizz >= 0) h.frizz = frizz;
-    if (clumping >= 0) h.clumping = clumping;
-    h.validate();
-    return h;
+  template <class Self, class V>
+  static void fields(Self& s, V& v) {
+    v("hairstyle", s.hairstyle);
+    v("parametric_head", s.parametric_head);
   }
 };
 
-// Generates on the requested head; fills `head_mesh` with the head.
-Strands generate(const GenerateFlags& f, TriMesh& head_mesh) {
-  HairstyleOptions opts = f.options();
-  if (f.head_resolution < 4 || f.head_resolution > 512)
-    throw InvalidArgument("--head-resolution", "must be in [4, 512]");
-  if (!f.head_in.empty()) {
-    head_mesh = io::read_mesh(f.head_in);
-    return generate_hairstyle(opts, head_mesh);
+// The demo's hairstyle is wavy (so --help shows that default).
+struct DemoSettings : GenerateSettings {
+  DemoSettings() { hairstyle.style = HairStyle::kWavy; }
+};
+
+template <class Settings>
+struct GenerateFlags {
+  Settings settings;
+  std::string head_in, head_out;
+
+  void add(CLI::App& app, const std::string& command) {
+    bind_option_flags(app, settings);
+    bind_set_flag(app, settings, command);
+    app.add_option("--head", head_in, "Grow on this head mesh instead of the built-in head");
+    app.add_option("--head-out", head_out, "Also write the head mesh here (ply|obj|stl|3mf)");
   }
-  ParametricHead head;
-  head_mesh = head.mesh(f.head_resolution);
-  return generate_hairstyle(opts, head);
-}
+
+  // Generates on the requested head; fills `head_mesh` with the head.
+  Strands generate(TriMesh& head_mesh) const {
+    settings.hairstyle.validate();  // before the (costlier) head set-up
+    if (!head_in.empty()) {
+      head_mesh = io::read_mesh(head_in);
+      return generate_hairstyle(settings.hairstyle, head_mesh);
+    }
+    const ParametricHead head(settings.parametric_head);
+    head_mesh = head.mesh();
+    return generate_hairstyle(settings.hairstyle, head);
+  }
+};
 
 }  // namespace
 
 Command make_generate_command() {
   struct Opts {
-    GenerateFlags gen;
+    GenerateFlags<GenerateSettings> gen;
     StrandOutput out;
   };
   auto o = std::make_shared<Opts>();
   return {"generate", "Grow a procedural hairstyle (cm, +y up, +z front)", [o](CLI::App& app) {
             o->out.add(app);
-            o->gen.add(app);
+            o->gen.add(app, "generate");
             return [o] {
               Timer t;
               TriMesh head;
-              Strands s = generate(o->gen, head);
+              Strands s = o->gen.generate(head);
               say("generated " + std::to_string(s.num_strands()) + " strands in " +
                   std::to_string(t.seconds()) + " s");
               o->out.write(s);
@@ -119,7 +96,7 @@ Command make_generate_command() {
 
 Command make_demo_command() {
   struct Opts {
-    GenerateFlags gen;
+    GenerateFlags<DemoSettings> gen;
     std::string out_dir = "demo_out";
     std::size_t tube_strands = 400;
   };
@@ -131,17 +108,18 @@ Command make_demo_command() {
             app.add_option("--tube-strands", o->tube_strands,
                            "Strands turned into the tube mesh preview")
                 ->capture_default_str();
-            o->gen.style = "wavy";
-            o->gen.add(app);
+            o->gen.add(app, "demo");
             return [o] {
               namespace fs = std::filesystem;
               fs::create_directories(o->out_dir);
               const fs::path dir = o->out_dir;
               Timer t;
               TriMesh head;
-              Strands s = generate(o->gen, head);
+              Strands s = o->gen.generate(head);
               std::printf("generated %zu strands x %zu points (%s) in %.2f s\n", s.num_strands(),
-                          o->gen.hair.points_per_strand, o->gen.style.c_str(), t.seconds());
+                          o->gen.settings.hairstyle.points_per_strand,
+                          std::string(hair_style_name(o->gen.settings.hairstyle.style)).c_str(),
+                          t.seconds());
               for (io::StrandFormat f : io::all_strand_formats()) {
                 fs::path p = dir / ("hair." + std::string(io::strand_format_name(f)));
                 io::write_strands(s, p, f);
@@ -176,9 +154,7 @@ Command make_demo_command() {
               // with the head.
               {
                 const Timer render_timer;
-                HairSceneOptions so;
-                so.radius = bonneel_fibre_radius(s);
-                const HairScene scene(s, &head, so);
+                const HairScene scene(s, &head);  // Bonneel et al.'s fibre radius
                 const auto [lo, hi] = scene.bounds();
                 const Eigen::Vector3d three_quarter(0.6, 0.25, 1.0);
                 const Camera camera =
