@@ -5,15 +5,17 @@
 // mode a cell is interior exactly when its alpha value (the squared radius
 // of its circumsphere) is at most alpha, and the shape's boundary consists
 // of the facets between an interior and an exterior cell. Xu & Harada's
-// optimal alpha (CGAL's find_optimal_alpha(1)) is the smallest value of the
-// spectrum at which (a) every point is a vertex of some interior cell
-// (CGAL's find_alpha_solid) and (b) the interior cells form a single solid
-// component (connected through shared facets). Adding cells in increasing
-// alpha order to a union-find gives (b) for every alpha in one sweep, where
-// Alpha_shape_3 computes the whole facet/edge/vertex spectrum and then
-// bisects with a full component count per step; the classification is the
-// same, several times faster. The outward side of a boundary facet is the
-// exterior cell, so no orientation propagation ("growing") is needed.
+// optimal alpha (the criterion of CGAL's find_optimal_alpha(1)) is the
+// smallest value of the spectrum at which (a) every point is a vertex of
+// some interior cell (CGAL's find_alpha_solid) and (b) the interior cells
+// form a single solid component (connected through shared facets). Adding
+// cells in increasing alpha order to a union-find gives (b) for every alpha
+// in one sweep, where Alpha_shape_3 computes the whole facet/edge/vertex
+// spectrum and then bisects with a full component count per step (which
+// assumes the count is monotone; it is not, so it can miss the minimum).
+// The boundary at a given alpha is the same, several times faster. The
+// outward side of a boundary facet is the exterior cell, so no orientation
+// propagation ("growing") is needed.
 #include "hairfab/printable/contour_points.h"
 
 #include <CGAL/Delaunay_triangulation_3.h>

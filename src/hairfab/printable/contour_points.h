@@ -21,9 +21,13 @@
 // points serve all three clusterings so that the intersection is by index.
 //
 // Each alpha shape is computed on the cluster's Delaunay triangulation
-// directly (see contour_points.cpp): the same classification as CGAL's
-// Alpha_shape_3 in REGULARIZED mode at find_optimal_alpha(1), without
-// computing the full alpha spectrum.
+// directly (see contour_points.cpp), without the full alpha spectrum: at a
+// given alpha, the same boundary as CGAL's Alpha_shape_3 in REGULARIZED
+// mode; the alpha is the smallest at which CGAL's own predicates hold
+// find_optimal_alpha(1)'s criterion (all points solid, one solid
+// component). CGAL's find_optimal_alpha bisects assuming the component
+// count is monotone and can land higher (it agrees on 25 of the 27 random
+// point sets of contour_points_test, ours is never above it).
 #pragma once
 
 #include <array>
