@@ -14,9 +14,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(HAIRFAB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(HAIRFAB_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(HAIRFAB_BUILD_BENCH "Build the Google Benchmark programs" ON)
-# OFF until the module is built and tested against the printable reports'
-# field declarations (issue 9 §2), which landed after it.
-option(HAIRFAB_BUILD_PYTHON "Build the hairfab Python module (pybind11, numpy)" OFF)
+option(HAIRFAB_BUILD_PYTHON "Build the hairfab Python module (pybind11, numpy)" ON)
 
 # Where the real hair files live (tests that need them skip when it is absent).
 set(HAIRFAB_SHARED_DATA "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data/hair" CACHE PATH
@@ -34,6 +32,13 @@ add_subdirectory(src/hairfab)
 add_subdirectory(src/cli)
 if(HAIRFAB_BUILD_PYTHON)
   add_subdirectory(python)
+endif()
+# What users run, the CLI and the Python module; `make demo` builds this
+# and not the test suite or the benchmarks.
+add_custom_target(hairfab_apps)
+add_dependencies(hairfab_apps hairfab)
+if(HAIRFAB_BUILD_PYTHON)
+  add_dependencies(hairfab_apps hairfab_python)
 endif()
 if(HAIRFAB_BUILD_BENCH)
   add_subdirectory(bench)

@@ -20,10 +20,10 @@ configure: deps $(BUILD_DIR)/CMakeCache.txt
 build: configure
 	cmake --build $(BUILD_DIR) -j $(JOBS)
 
-# The demo needs the CLI only: a newcomer's first run does not wait for the
-# test suite and the benchmarks to compile.
+# The demo builds what users run (the CLI and the Python module): a
+# newcomer's first run does not wait for the test suite and the benchmarks.
 demo: configure
-	cmake --build $(BUILD_DIR) -j $(JOBS) --target hairfab
+	cmake --build $(BUILD_DIR) -j $(JOBS) --target hairfab_apps
 	$(BUILD_DIR)/src/cli/hairfab demo -o demo_out
 
 test: build

@@ -80,7 +80,7 @@ std::map<std::string, Json> split_kwargs(const py::kwargs& kwargs, const std::ve
   for (const auto& [k, v] : kwargs) {
     std::string path = k.cast<std::string>();
     // "a__b" is the keyword spelling of the dotted path "a.b".
-    for (std::size_t at; (at = path.find("__")) != std::string::npos;) path.replace(at, 2, ".");
+    for (std::size_t at; (at = path.find("__")) != std::string::npos;) path.replace(at, 2, 1, '.');
     const std::size_t dot = path.find('.');
     const std::string head = path.substr(0, dot);
     const bool grouped = std::find(groups.begin(), groups.end(), head) != groups.end();

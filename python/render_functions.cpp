@@ -1,4 +1,4 @@
-// hairfab.render (render/hair_renderer.h, dual_scattering.h,
+// hairfab.render (render/hair_renderer.h,
 // mesh_renderer.h, framing.h) and hairfab.capture (render/capture_rig.h,
 // synthetic_capture.h), as `hairfab render` and `hairfab capture` do them.
 #include <pybind11/stl.h>
@@ -6,15 +6,9 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <type_traits>
 
 #include "bindings.h"
-#include "hairfab/io/colmap.h"
-#include "hairfab/io/image_io.h"
-#include "hairfab/io/mesh_io.h"
-#include "hairfab/io/strand_io.h"
 #include "hairfab/render/capture_rig.h"
-#include "hairfab/render/dual_scattering.h"
 #include "hairfab/render/framing.h"
 #include "hairfab/render/hair_renderer.h"
 #include "hairfab/render/mesh_renderer.h"
@@ -45,13 +39,6 @@ Camera render_camera(const std::optional<Camera>& camera, py::handle view, int w
   return frame_box(lo, hi, direction, width, height, framing);
 }
 
-// The fibre radius `hairfab render` uses when none is given: Bonneel et
-// al.'s 120 um (HairSceneOptions' own default takes the strands' thickness).
-void default_fibre_radius(HairSceneOptions& options, const Json& given, const Strands& strands) {
-  if constexpr (std::is_same_v<decltype(options.radius), float>)
-    if (!given.contains("radius") && options.radius == 0.f) options.radius = bonneel_fibre_radius(strands);
-}
-
 py::array rgb_of(Image&& image) {
   if (image.channels == 3) return image_to_array(std::move(image));
   Image rgb(image.width, image.height, 3);
@@ -59,13 +46,6 @@ py::array rgb_of(Image&& image) {
     for (int x = 0; x < image.width; ++x)
       for (int c = 0; c < 3; ++c) rgb.at(x, y, c) = image.at(x, y, std::min(c, image.channels - 1));
   return image_to_array(std::move(rgb));
-}
-
-// A linear image as an 8-bit sRGB PNG (what `hairfab capture` writes).
-void write_srgb(const Image& linear, const fs::path& path) {
-  Image encoded = linear;
-  for (float& v : encoded.data) v = linear_to_srgb(std::clamp(v, 0.f, 1.f));
-  io::write_image(encoded, path);
 }
 
 }  // namespace
@@ -77,9 +57,7 @@ void bind_render(py::module_& m) {
   m.def(
       "render",
       [](py::object subject, const TriMesh* head, std::optional<Camera> camera, py::object view, int width, int height,
-         const std::string& integrator, bool return_alpha, py::kwargs kwargs) {
-        if (integrator != "dual" && integrator != "path")
-          throw InvalidArgument("integrator", "expects dual or path, got '" + integrator + "'");
+         bool return_alpha, py::kwargs kwargs) {
         if (py::isinstance<TriMesh>(subject)) {
           if (head) throw InvalidArgument("head", "applies to strands, not meshes");
           const auto groups = split_kwargs(kwargs, {"framing"});
@@ -108,7 +86,6 @@ void bind_render(py::module_& m) {
         apply_options(options, group_json(groups, ""), "");
         HairSceneOptions scene_options;
         apply_options(scene_options, group_json(groups, "scene"), "scene");
-        default_fibre_radius(scene_options, group_json(groups, "scene"), strands);
         FramingOptions framing;
         apply_options(framing, group_json(groups, "framing"), "framing");
         HairImage image;
@@ -121,14 +98,14 @@ void bind_render(py::module_& m) {
             py::gil_scoped_acquire acquire;  // the view may be a Python sequence
             cam = render_camera(camera, view, width, height, framing, lo.cast<double>(), hi.cast<double>());
           }
-          image = integrator == "path" ? render_hair_path(scene, cam, options) : render_hair_dual(scene, cam, options);
+          image = render_hair(scene, cam, options);
         }
         py::array rgb = image_to_array(std::move(image.color));
         if (return_alpha) return py::object(py::make_tuple(rgb, image_to_array(std::move(image.hair_alpha))));
         return py::object(rgb);
       },
       py::arg("subject"), py::arg("head") = py::none(), py::arg("camera") = py::none(), py::arg("view") = "front",
-      py::arg("width") = 640, py::arg("height") = 480, py::arg("integrator") = "dual", py::arg("return_alpha") = false,
+      py::arg("width") = 640, py::arg("height") = 480, py::arg("return_alpha") = false,
       R"(Renders Strands (flash-lit hair: dual scattering or path tracing, Marschner or Chiang fibres, optional
 head mesh) or a TriMesh (preview) into a linear RGB float32 array of shape (height, width, 3).
 
@@ -152,7 +129,6 @@ defaults to Bonneel et al.'s 120 um, as `hairfab render`. return_alpha=True: (rg
         apply_options(rig_options, group_json(groups, "cameras"), "cameras");
         HairSceneOptions scene_options;
         apply_options(scene_options, group_json(groups, "scene"), "scene");
-        default_fibre_radius(scene_options, group_json(groups, "scene"), strands);
         if (strands.empty()) throw InvalidData("capture: the strands are empty");
 
         Scene cameras;
@@ -163,22 +139,8 @@ defaults to Bonneel et al.'s 120 um, as `hairfab render`. return_alpha=True: (rg
           // Frame the hair and the head together.
           const auto [lo, hi] = scene.bounds();
           cameras = make_capture_rig(*rig, lo.cast<double>(), hi.cast<double>(), rig_options);
-          // The folder `hairfab capture` writes (src/cli/capture_command.cpp).
-          for (const char* sub : {"images", "masks", "depth", "normals", "orientation"})
-            fs::create_directories(output / sub);
-          io::write_colmap_text(cameras, output / "sparse" / "0");
-          io::write_strands(strands, output / "strands.data");
-          if (head) io::write_mesh(*head, output / "head.obj");
           const Timer timer;
-          render_synthetic_capture(scene, cameras, options, [&](std::size_t i, const SyntheticView& view) {
-            const std::string png = capture_view_name(i, ".png");
-            const std::string exr = capture_view_name(i, ".exr");
-            if (!view.color.empty()) write_srgb(view.color, output / "images" / png);
-            io::write_image(view.mask, output / "masks" / png);
-            io::write_image(view.depth, output / "depth" / exr);
-            io::write_image(view.normal, output / "normals" / exr);
-            io::write_image(view.orientation, output / "orientation" / exr);
-          });
+          write_synthetic_capture(scene, strands, head, cameras, options, output);  // as `hairfab capture`
           seconds = timer.seconds();
         }
         py::dict summary;
@@ -188,7 +150,7 @@ defaults to Bonneel et al.'s 120 um, as `hairfab render`. return_alpha=True: (rg
         summary["width"] = rig_options.width;
         summary["height"] = rig_options.height;
         summary["images"] = options.render_images;
-        summary["samples_per_pixel"] = options.render.samples_per_pixel;
+        summary["samples_per_pixel"] = options.render.samples_per_pixel_for(options.render.integrator);
         summary["strands"] = strands.num_strands();
         summary["seconds"] = seconds;
         summary["scene"] = cameras;

@@ -33,6 +33,9 @@ done
 check convert_to_flag 0 '' -- "$HF" convert "$T/g.data" -o "$T/odd.name" --to ply
 check info_from_flag 0 '"num_points": 7200' -- "$HF" info --json --from ply "$T/odd.name"
 check points_per_strand 0 '"num_strands": 2' -- bash -c "printf 'v 0 0 0\nv 1 0 0\nv 2 0 0\nv 0 1 0\nv 1 1 0\nv 2 1 0\n' > '$T/cloud.obj' && '$HF' info --json --points-per-strand 3 '$T/cloud.obj'"
+# Every command that reads strands takes the read flags (render and compare too).
+check points_per_strand_render 0 'wrote' -- "$HF" render --points-per-strand 3 "$T/cloud.obj" --res 8x8 --spp 1 -o "$T/cloud.png"
+check points_per_strand_flags 0 'tfx-follow-hairs' -- bash -c "'$HF' help printable | grep -- --points-per-strand && '$HF' help compare | grep -- --points-per-strand && '$HF' help render | grep -- --tfx-follow-hairs"
 check convert_mesh 0 'faces' -- "$HF" convert "$T/head.obj" -o "$T/head.3mf"
 check info_3mf 0 'closed_2_manifold +true' -- "$HF" info "$T/head.3mf"
 

@@ -116,24 +116,9 @@ Command make_capture_command() {
               const Scene cameras =
                   make_capture_rig(*rig, lo.cast<double>(), hi.cast<double>(), st.rig);
 
-              const std::filesystem::path dir = o->output;
-              for (const char* sub : {"images", "masks", "depth", "normals", "orientation"})
-                std::filesystem::create_directories(dir / sub);
-              io::write_colmap_text(cameras, dir / "sparse" / "0");
-              io::write_strands(strands, dir / "strands.data");
-              if (head) io::write_mesh(*head, dir / "head.obj");
-
               Timer timer;
-              render_synthetic_capture(
-                  scene, cameras, st.capture, [&](std::size_t i, const SyntheticView& view) {
-                    const std::string png = capture_view_name(i, ".png");
-                    const std::string exr = capture_view_name(i, ".exr");
-                    if (!view.color.empty()) write_linear_image(view.color, dir / "images" / png);
-                    io::write_image(view.mask, dir / "masks" / png);
-                    io::write_image(view.depth, dir / "depth" / exr);
-                    io::write_image(view.normal, dir / "normals" / exr);
-                    io::write_image(view.orientation, dir / "orientation" / exr);
-                  });
+              write_synthetic_capture(scene, strands, head ? &*head : nullptr, cameras, st.capture,
+                                      o->output);
               say("wrote " + o->output + ": " + std::to_string(cameras.views.size()) + " views (" +
                   std::string(capture_rig_name(*rig)) + ", " + std::to_string(st.rig.width) + "x" +
                   std::to_string(st.rig.height) + ", " +

@@ -58,16 +58,25 @@ Command make_capture_command();
 
 // Shared flag helpers ------------------------------------------------------
 
-// Input strands with an optional --from format override, --points-per-strand
-// for point lists without strand structure and --tfx-follow-hairs for the
-// guides of TressFX text files.
-struct StrandInput {
-  std::string path;
+// How strands are read, for every command that reads them: --from (the
+// format, overriding the extension), --points-per-strand (point lists
+// without strand structure) and --tfx-follow-hairs (the guides of TressFX
+// text files).
+struct StrandReadFlags {
   std::string from;
   std::size_t points_per_strand = 0;  // 0: point lists are an error
   bool tfx_follow_hairs = false;
+  void add(CLI::App& app, const std::string& from_help = "Input format, overriding the extension "
+                                                         "(data|hair|tfx|bin|ply|obj|npy)");
+  Strands read(const std::filesystem::path& path) const;
+};
+
+// Input strands: the positional path and the read flags.
+struct StrandInput {
+  std::string path;
+  StrandReadFlags flags;
   void add(CLI::App& app, const std::string& description = "input strand file");
-  Strands read() const;
+  Strands read() const { return flags.read(path); }
 };
 
 // Output strands: -o PATH, --to FORMAT, --ascii.
@@ -89,11 +98,6 @@ Eigen::Vector3d parse_vec3(const std::string& text, const std::string& flag);
 // number is millimetres) into millimetres; must be finite and > 0.
 // Throws UsageError naming the flag.
 double parse_length_mm(const std::string& text, const std::string& flag);
-
-// Writes linear RGB radiance (the first three channels, times exposure) to
-// .exr as is or to .png/.jpg sRGB-encoded and clamped. Throws IoError.
-void write_linear_image(const Image& linear, const std::filesystem::path& path,
-                        float exposure = 1.f);
 
 // Logs one line to stderr unless --quiet.
 void say(const std::string& message);

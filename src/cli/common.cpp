@@ -33,9 +33,8 @@ std::optional<io::MeshFormat> mesh_format_flag(const std::string& value, const s
   throw UsageError(flag + ": unknown mesh format '" + value + "' (expected ply, obj, stl or 3mf)");
 }
 
-void StrandInput::add(CLI::App& app, const std::string& description) {
-  app.add_option("input", path, description)->required();
-  app.add_option("--from", from, "Input format, overriding the extension (data|hair|tfx|bin|ply|obj|npy)");
+void StrandReadFlags::add(CLI::App& app, const std::string& from_help) {
+  app.add_option("--from", from, from_help);
   app.add_option("--points-per-strand", points_per_strand,
                  "PLY/OBJ/NPY point lists without strand structure: consecutive groups of N points "
                  "form the strands")
@@ -45,11 +44,16 @@ void StrandInput::add(CLI::App& app, const std::string& description) {
                "around each guide strand, as TressFX does");
 }
 
-Strands StrandInput::read() const {
+Strands StrandReadFlags::read(const std::filesystem::path& path) const {
   io::StrandReadOptions options;
   options.points_per_strand = points_per_strand;
   options.tfx_ascii.grow_follow_hairs = tfx_follow_hairs;
   return io::read_strands(path, strand_format_flag(from, "--from"), options);
+}
+
+void StrandInput::add(CLI::App& app, const std::string& description) {
+  app.add_option("input", path, description)->required();
+  flags.add(app);
 }
 
 void StrandOutput::add(CLI::App& app, bool required) {
@@ -103,20 +107,6 @@ double parse_length_mm(const std::string& text, const std::string& flag) {
   if (!std::isfinite(value) || !(value > 0))
     throw UsageError(flag + ": must be a positive finite length, got '" + text + "'");
   return value * mm_per;
-}
-
-void write_linear_image(const Image& linear, const std::filesystem::path& path, float exposure) {
-  std::string ext = path.extension().string();
-  for (char& c : ext) c = char(std::tolower((unsigned char)c));
-  const bool exr = ext == ".exr";
-  Image rgb(linear.width, linear.height, 3);
-  for (int y = 0; y < linear.height; ++y)
-    for (int x = 0; x < linear.width; ++x)
-      for (int c = 0; c < 3; ++c) {
-        const float v = exposure * linear.at(x, y, std::min(c, linear.channels - 1));
-        rgb.at(x, y, c) = exr ? v : linear_to_srgb(std::clamp(v, 0.f, 1.f));
-      }
-  io::write_image(rgb, path);
 }
 
 void say(const std::string& message) { log_info(message); }

@@ -12,7 +12,7 @@ struct ConvertOptions {
 };
 
 int run_convert(const ConvertOptions& o) {
-  bool mesh_in = o.input.from.empty() &&
+  bool mesh_in = o.input.flags.from.empty() &&
                  io::detect_content(o.input.path) == io::FileContent::kMesh;
   if (mesh_in) {
     TriMesh m = io::read_mesh(o.input.path);

@@ -2,11 +2,10 @@
 // a given head mesh (the project's embedded default data), and
 // hairfab demo: the main job on that data, written into demo_out/.
 #include <cstdio>
-#include <fstream>
-#include <nlohmann/json.hpp>
 
 #include "command.h"
 #include "hairfab/io/dir_field.h"
+#include "hairfab/io/image_io.h"
 #include "hairfab/printable/make_printable.h"
 #include "hairfab/render/framing.h"
 #include "hairfab/render/hair_renderer.h"
@@ -16,6 +15,7 @@
 #include "hairfab/strands/strand_stats.h"
 #include "hairfab/strands/subsample.h"
 #include "hairfab/strands/tubify.h"
+#include "hairfab/util/atomic_file.h"
 #include "hairfab/util/json.h"
 #include "hairfab/util/timer.h"
 #include "option_flags.h"
@@ -144,7 +144,7 @@ Command make_demo_command() {
               io::write_mesh(printable, dir / "hair_printable.stl");
               io::write_mesh(printable, dir / "hair_printable.ply");  // with the direction field
               io::write_direction_field(printable.directions, dir / "hair_printable.dir");
-              std::ofstream(dir / "hair_printable_report.json") << to_json(report).dump(2) << "\n";
+              write_json_file(to_json(report), dir / "hair_printable_report.json");
               std::printf("  %-22s %zu faces, printable (chen, %.1f s; strand-surface distance std %.3g %s)\n",
                           "hair_printable.stl/ply", printable.num_faces(), report.total_seconds,
                           report.fidelity ? report.fidelity->std_distance : 0.0,
@@ -163,23 +163,23 @@ Command make_demo_command() {
                 ho.samples_per_pixel = 8;
                 ho.max_bounces = 8;
                 ho.background = Rgb(0.8f, 0.8f, 0.8f);
-                write_linear_image(render_hair_path(scene, camera, ho).color,
+                io::write_linear_image(render_hair_path(scene, camera, ho).color,
                                    dir / "hair_render.png");
                 TriMesh preview = printable;
                 preview.colors.assign(preview.num_vertices(), Eigen::Vector3f(0.45f, 0.3f, 0.18f));
                 TriMesh skin = head;
                 skin.colors.assign(skin.num_vertices(), Eigen::Vector3f(0.75f, 0.55f, 0.45f));
                 preview.append(skin);
-                write_linear_image(render_mesh(preview, camera), dir / "hair_printable_preview.png");
+                io::write_linear_image(render_mesh(preview, camera), dir / "hair_printable_preview.png");
                 std::printf("  %-22s path-traced hair, printable mesh preview (%.1f s)\n",
                             "hair_render.png, hair_printable_preview.png", render_timer.seconds());
               }
               StrandStats stats = compute_strand_stats(s);
               std::string table = format_strand_stats(stats, s.unit);
-              std::ofstream(dir / "stats.txt") << table;
-              nlohmann::ordered_json j;
+              write_bytes_atomically(dir / "stats.txt", table);
+              Json j;
               for (const auto& [name, value] : strand_stats_fields(stats)) j[name] = value;
-              std::ofstream(dir / "stats.json") << j.dump(2) << "\n";
+              write_json_file(j, dir / "stats.json");
               std::printf("%s", table.c_str());
               std::printf("wrote %s/ in %.2f s\n", o->out_dir.c_str(), t.seconds());
               return 0;

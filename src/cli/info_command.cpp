@@ -88,7 +88,7 @@ int run_info(const InfoOptions& o) {
     return 0;
   }
   bool mesh = o.kind == "mesh" ||
-              (o.kind == "auto" && o.input.from.empty() &&
+              (o.kind == "auto" && o.input.flags.from.empty() &&
                io::detect_content(path) == io::FileContent::kMesh);
   if (mesh) {
     nlohmann::ordered_json j = mesh_info(io::read_mesh(path));

@@ -42,7 +42,9 @@ void bind_option_flags(CLI::App& app, T& options) {
     for (std::size_t start = 0; start <= field.info.flag.size();) {
       const std::size_t comma = std::min(field.info.flag.find(',', start), field.info.flag.size());
       const std::string name(field.info.flag.substr(start, comma - start));
-      names += (names.empty() ? "" : ",") + std::string(name.size() == 1 ? "-" : "--") + name;
+      if (!names.empty()) names += ',';
+      names += name.size() == 1 ? "-" : "--";
+      names += name;
       if (first.empty() || name.size() > 1) first = (name.size() == 1 ? "-" : "--") + name;
       start = comma + 1;
     }

@@ -21,7 +21,8 @@ namespace {
 // The file and batch flags; every pipeline option is a declared field of
 // PrintableOptions, bound by bind_option_flags (option_flags.h).
 struct PrintableFlags {
-  std::string input, output, from, to, head, report, batch;
+  std::string input, output, to, head, report, batch;
+  StrandReadFlags read;
   bool dir = false, ascii = false;
   PrintableOptions options;
 };
@@ -32,9 +33,9 @@ fs::path dir_path(const fs::path& mesh_path) {
 }
 
 // One conversion: returns the report; throws on failure (after filling it).
-TriMesh convert_one(const fs::path& in, const std::string& from, const TriMesh* head,
+TriMesh convert_one(const fs::path& in, const StrandReadFlags& read, const TriMesh* head,
                     const PrintableOptions& options, PrintableReport& report) {
-  const Strands strands = io::read_strands(in, strand_format_flag(from, "--from"));
+  const Strands strands = read.read(in);
   say(in.string() + ": " + std::to_string(strands.num_strands()) + " strands, method " +
       std::string(method_name(options.method)));
   return make_printable(strands, head, options, &report);
@@ -86,7 +87,7 @@ int run_batch(const PrintableFlags& f, const PrintableOptions& options, const Tr
     say("[" + std::to_string(i + 1) + "/" + std::to_string(inputs.size()) + "] " + in.filename().string());
     PrintableReport report;
     try {
-      const TriMesh mesh = convert_one(in, f.from, head, options, report);
+      const TriMesh mesh = convert_one(in, f.read, head, options, report);
       const fs::path out = out_dir / (in.stem().string() + "." + ext);
       write_outputs(mesh, out, f);
       entry["status"] = "ok";
@@ -123,7 +124,7 @@ Command make_printable_command() {
   return {"printable", "Strands -> closed, 2-manifold, printable hair mesh with direction field",
           [f](CLI::App& app) {
             app.add_option("input", f->input, "Input strand file (data|hair|tfx|bin|ply|obj|npy)");
-            app.add_option("--from", f->from, "Input format, overriding the extension");
+            f->read.add(app);
             app.add_option("-o,--output", f->output, "Output mesh (stl|ply|obj|3mf); with --batch a folder")
                 ->required();
             app.add_option("--to", f->to, "Output mesh format, overriding the extension (batch: stl)");
@@ -157,7 +158,7 @@ Command make_printable_command() {
 
               PrintableReport report;
               try {
-                const TriMesh mesh = convert_one(f->input, f->from, head ? &*head : nullptr, options, report);
+                const TriMesh mesh = convert_one(f->input, f->read, head ? &*head : nullptr, options, report);
                 write_outputs(mesh, f->output, *f);
                 if (!f->report.empty()) write_json_file(to_json(report), f->report);
                 say("wrote " + f->output + " (" + std::to_string(mesh.num_faces()) + " faces" +
@@ -174,7 +175,8 @@ Command make_printable_command() {
 
 Command make_compare_command() {
   struct Opts {
-    std::string mesh, strands, from, report;
+    std::string mesh, strands, report;
+    StrandReadFlags read;
     bool json = false;
     FidelityOptions fidelity;
   };
@@ -183,7 +185,7 @@ Command make_compare_command() {
           [o](CLI::App& app) {
             app.add_option("mesh", o->mesh, "Mesh (ply|obj|stl|3mf)")->required();
             app.add_option("strands", o->strands, "Strand file the mesh was made from")->required();
-            app.add_option("--from", o->from, "Strand format, overriding the extension");
+            o->read.add(app, "Strand format, overriding the extension");
             bind_option_flags(app, o->fidelity);
             bind_set_flag(app, o->fidelity, "compare");
             app.add_flag("--json", o->json, "Print JSON instead of a table");
@@ -191,7 +193,7 @@ Command make_compare_command() {
             return [o] {
               o->fidelity.validate();
               const TriMesh mesh = io::read_mesh(o->mesh);
-              const Strands strands = io::read_strands(o->strands, strand_format_flag(o->from, "--from"));
+              const Strands strands = o->read.read(o->strands);
               const Json j = to_json(measure_fidelity(mesh, strands, o->fidelity));
               if (o->json) std::printf("%s\n", j.dump(2).c_str());
               else print_json_table(j);

@@ -102,7 +102,8 @@ struct CameraFlags {
 
 Command make_render_command() {
   struct Opts {
-    std::string input, from, output, mask, background, head;
+    std::string input, output, mask, background, head;
+    StrandReadFlags read;  // its --from also names a mesh format
     RenderSettings settings;
     CameraFlags camera;
     HairLookFlags look;
@@ -112,7 +113,7 @@ Command make_render_command() {
           "Render strands (path-traced hair, flash-lit) or a mesh (preview) to PNG or EXR",
           [o](CLI::App& app) {
             app.add_option("input", o->input, "Strand file or mesh")->required();
-            app.add_option("--from", o->from, "Input format, overriding the extension");
+            o->read.add(app, "Input format, overriding the extension (strands or mesh)");
             app.add_option("-o,--output", o->output,
                            "Image: .png (sRGB, 8 bit) or .exr (linear float)")
                 ->required();
@@ -133,12 +134,14 @@ Command make_render_command() {
               RenderSettings& st = o->settings;
               std::optional<Eigen::Vector3f> background;
               if (!o->background.empty()) background = parse_color(o->background, "--background");
-              // PLY and OBJ hold either: their content decides.
-              bool mesh_input = o->from == "stl" || o->from == "3mf";
-              if (!mesh_input && (o->from.empty() || o->from == "ply" || o->from == "obj"))
+              // PLY and OBJ hold either: their content decides (a point
+              // list read with --points-per-strand is strands).
+              bool mesh_input = o->read.from == "stl" || o->read.from == "3mf";
+              if (!mesh_input && o->read.points_per_strand == 0 &&
+                  (o->read.from.empty() || o->read.from == "ply" || o->read.from == "obj"))
                 mesh_input = io::detect_content(o->input) == io::FileContent::kMesh;
               else if (!mesh_input)
-                strand_format_flag(o->from, "--from");  // names a bad --from
+                strand_format_flag(o->read.from, "--from");  // names a bad --from
 
               if (mesh_input) {
                 if (!o->head.empty()) throw UsageError("--head applies to strands, not meshes");
@@ -153,7 +156,7 @@ Command make_render_command() {
                 }
                 if (background) ro.background = *background;
                 if (!o->look.color.empty()) ro.base_color = parse_color(o->look.color, "--color");
-                const TriMesh mesh = io::read_mesh(o->input, mesh_format_flag(o->from, "--from"));
+                const TriMesh mesh = io::read_mesh(o->input, mesh_format_flag(o->read.from, "--from"));
                 const auto [lo, hi] = mesh.bounds();
                 const Camera camera =
                     o->camera.make(lo.cast<double>(), hi.cast<double>(), st.framing);
@@ -161,7 +164,7 @@ Command make_render_command() {
                 Image alpha(image.width, image.height, 1);
                 for (int y = 0; y < image.height; ++y)
                   for (int x = 0; x < image.width; ++x) alpha.at(x, y) = image.at(x, y, 3);
-                write_linear_image(image, o->output, st.render.exposure);
+                io::write_linear_image(image, o->output, st.render.exposure);
                 if (!o->mask.empty()) io::write_image(alpha, o->mask);
                 say("wrote " + o->output + " (" + std::to_string(image.width) + "x" +
                     std::to_string(image.height) + ", " + std::to_string(mesh.num_faces()) +
@@ -173,7 +176,7 @@ Command make_render_command() {
               if (background) ho.background = *background;
               o->look.apply(ho);
               const Strands strands =
-                  o->look.prepare(StrandInput{o->input, o->from}.read(), ho.seed);
+                  o->look.prepare(o->read.read(o->input), ho.seed);
               std::optional<TriMesh> head;
               if (!o->head.empty()) head = io::read_mesh(o->head);
               const HairScene scene(strands, head ? &*head : nullptr, st.scene);
@@ -181,7 +184,7 @@ Command make_render_command() {
               const Camera camera =
                   o->camera.make(lo.cast<double>(), hi.cast<double>(), st.framing);
               const HairImage image = render_hair(scene, camera, ho);
-              write_linear_image(image.color, o->output);  // exposure is in the render
+              io::write_linear_image(image.color, o->output);  // exposure is in the render
               if (!o->mask.empty()) io::write_image(image.hair_alpha, o->mask);
               say("wrote " + o->output + " (" + std::to_string(camera.width) + "x" +
                   std::to_string(camera.height) + ", " + std::to_string(scene.num_segments()) +

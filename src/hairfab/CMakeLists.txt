@@ -18,7 +18,7 @@ hairfab_add_layer(strands PUBLIC_DEPS hairfab::spatial TEST_DEPS hairfab::io)
 # they get CGAL's flags (-frounding-math) too.
 hairfab_add_layer(geometry PUBLIC_DEPS hairfab::spatial PRIVATE_DEPS CGAL::CGAL
                   TEST_DEPS CGAL::CGAL)
-hairfab_add_layer(render PUBLIC_DEPS hairfab::strands PRIVATE_DEPS embree)
+hairfab_add_layer(render PUBLIC_DEPS hairfab::strands PRIVATE_DEPS hairfab::io embree)
 hairfab_add_layer(printable PUBLIC_DEPS hairfab::geometry hairfab::strands
                   PRIVATE_DEPS CGAL::CGAL Open3D::Open3D OpenVDB::openvdb
                   TEST_DEPS hairfab::io CGAL::CGAL)

@@ -204,6 +204,9 @@ def test_bad_option_value_names_the_dotted_path(hairstyle):
         hairfab.render(hairstyle, width=8, height=8, framing={"vertical_fov_deg": 500})
     with pytest.raises(hairfab.InvalidArgument, match=r"^scene\.radius must be >= 0, got -1$"):
         hairfab.render(hairstyle, width=8, height=8, scene__radius=-1)
+    # The integrator is HairRenderOptions' declared field, as --integrator.
+    with pytest.raises(hairfab.InvalidArgument, match=r"^integrator expects dual or path, got 'bogus'$"):
+        hairfab.render(hairstyle, width=8, height=8, integrator="bogus")
     message = r"^chen\.poisson\.depth must be in \[5, 12\], got 14$"
     for kwargs in ({"chen": {"poisson": {"depth": 14}}}, {"chen__poisson__depth": 14},
                    {"chen.poisson.depth": 14}):

@@ -155,4 +155,16 @@ void write_image(const Image& image, const std::filesystem::path& path) {
   });
 }
 
+void write_linear_image(const Image& linear, const std::filesystem::path& path, float exposure) {
+  const bool exr = format_from_path(path) == ImageFormat::kExr;
+  Image rgb(linear.width, linear.height, 3);
+  for (int y = 0; y < linear.height; ++y)
+    for (int x = 0; x < linear.width; ++x)
+      for (int c = 0; c < 3; ++c) {
+        const float v = exposure * linear.at(x, y, std::min(c, linear.channels - 1));
+        rgb.at(x, y, c) = exr ? v : linear_to_srgb(std::clamp(v, 0.f, 1.f));
+      }
+  write_image(rgb, path);
+}
+
 }  // namespace hairfab::io

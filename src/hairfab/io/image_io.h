@@ -34,4 +34,10 @@ Image read_image(const std::filesystem::path& path);
 // hold, or a failed write (missing folder, disk full).
 void write_image(const Image& image, const std::filesystem::path& path);
 
+// Writes linear radiance as RGB (the first three channels, a gray image
+// repeated, times `exposure`): to .exr as it is, to .png/.jpg sRGB-encoded
+// and clamped, as renders and captures are shown. Throws as write_image.
+void write_linear_image(const Image& linear, const std::filesystem::path& path,
+                        float exposure = 1.f);
+
 }  // namespace hairfab::io

@@ -2,7 +2,6 @@
 
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -363,7 +362,8 @@ TEST(PlyGeneric, MutationsAreSafe) {
   }
 }
 
-TEST(PlyGeneric, LargeBinaryParsesFast) {
+TEST(PlyGeneric, LargeBinaryRoundTrips) {
+  // Its speed is io_bench's BM_ParseLargeBinaryPly.
   // ~10 MB: 550k vertices (x y z float, red green blue uchar) + 110k quads.
   const std::size_t nv = 550000, nf = 110000;
   std::mt19937 rng(3);
@@ -390,13 +390,11 @@ TEST(PlyGeneric, LargeBinaryParsesFast) {
   ply.elements = {v, f};
   std::string bytes = serialize_ply(ply);
   EXPECT_GT(bytes.size(), 10'000'000u);
-  auto t0 = std::chrono::steady_clock::now();
   PlyFile back = parse_ply(as_bytes(bytes), "big.ply");
-  double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_EQ(back.find("face")->properties[0].num_values(), 4 * nf);
   EXPECT_EQ(back.find("vertex")->properties[1].values, ply.elements[0].properties[1].values);
-  std::cout << "parse_ply: " << bytes.size() / 1e6 << " MB binary in " << ms << " ms\n";
-  EXPECT_LT(ms, 2000.0);  // generous: sanitizer and debug builds on shared CPUs
+  EXPECT_EQ(back.find("vertex")->properties[0].values, ply.elements[0].properties[0].values);
+  EXPECT_EQ(back.find("face")->properties[0].values, ply.elements[1].properties[0].values);
 }
 
 }  // namespace

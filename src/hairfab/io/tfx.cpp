@@ -7,13 +7,13 @@
 #include <vector>
 
 #include "hairfab/io/byte_reader.h"
+#include "hairfab/util/options.h"
 
 namespace hairfab::io {
 namespace {
 
 constexpr std::size_t kV4HeaderBytes = 160;
 constexpr std::size_t kV3HeaderBytes = 296;
-constexpr int kMaxImmovable = 64;  // TressFX's largest strand (thread group size)
 
 
 // One array of the file: where its offset field sits in the header, where it
@@ -61,11 +61,7 @@ std::string strand_point(std::uint64_t s, std::uint64_t k) {
 
 }  // namespace
 
-void TfxWriteOptions::validate() const {
-  if (immovable_vertices < 0 || immovable_vertices > kMaxImmovable)
-    throw InvalidArgument("TfxWriteOptions.immovable_vertices",
-                          "must be in [0, 64], got " + std::to_string(immovable_vertices));
-}
+void TfxWriteOptions::validate() const { validate_fields(*this, "tfx"); }
 
 Strands parse_tfx(std::span<const char> bytes, const std::string& source, TfxFileInfo* info) {
   ByteReader r(bytes, source);

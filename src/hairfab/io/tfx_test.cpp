@@ -59,6 +59,11 @@ TEST(Tfx, ImmovableVerticesOptionSetsW) {
   }
   EXPECT_THROW(serialize_tfx(s, {.immovable_vertices = -1}), InvalidArgument);
   EXPECT_THROW(serialize_tfx(s, {.immovable_vertices = 65}), InvalidArgument);
+  try {
+    serialize_tfx(s, {.immovable_vertices = 65});
+  } catch (const InvalidArgument& e) {
+    EXPECT_STREQ(e.what(), "tfx.immovable_vertices must be in [0, 64], got 65");
+  }
 }
 
 TEST(Tfx, GeometryOnlyWritesPositionsOnly) {

@@ -1,11 +1,13 @@
 // Chen et al. section 4 pipeline; see chen.h.
 #include "hairfab/printable/chen.h"
 
+#include <algorithm>
 #include <cmath>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "hairfab/strands/filter.h"
 #include "hairfab/strands/quickbundles.h"
 #include "hairfab/util/error.h"
 #include "hairfab/util/log.h"
@@ -13,22 +15,6 @@
 
 namespace hairfab {
 namespace {
-
-// Strands with at least two points and non-zero length: the others carry
-// no direction for clustering, calibration or alpha shapes.
-Strands usable_strands(const Strands& strands, std::size_t* num_degenerate) {
-  std::vector<bool> keep(strands.num_strands(), false);
-  std::size_t degenerate = 0;
-  for (std::size_t s = 0; s < strands.num_strands(); ++s) {
-    const auto pts = strands.strand(s);
-    bool extent = false;
-    for (std::size_t i = 1; i < pts.size() && !extent; ++i) extent = pts[i] != pts[0];
-    keep[s] = extent;
-    if (!extent) ++degenerate;
-  }
-  *num_degenerate = degenerate;
-  return degenerate ? strands.select(keep) : strands;
-}
 
 TriMesh rotate_mesh(const TriMesh& mesh, const Eigen::Matrix3f& rotation) {
   TriMesh out = mesh;
@@ -66,8 +52,9 @@ TriMesh reconstruct_chen(const Strands& input, const TriMesh* head, const ChenOp
   st = ChenStats{};
   st.input_strands = input.num_strands();
 
-  std::size_t degenerate = 0;
-  Strands strands = usable_strands(input, &degenerate);
+  const std::vector<bool> keep = strands_with_extent(input);
+  const std::size_t degenerate = std::count(keep.begin(), keep.end(), false);
+  Strands strands = degenerate ? input.select(keep) : input;
   // Calibration needs 4 roots, an alpha shape 4 points off a plane.
   if (strands.num_strands() < 4)
     throw InvalidData("strands: Chen et al.'s reconstruction needs at least 4 strands with two "

@@ -10,6 +10,7 @@
 #include "hairfab/geometry/mesh_wrap.h"
 #include "hairfab/printable/direction_field.h"
 #include "hairfab/spatial/mesh_distance.h"
+#include "hairfab/strands/filter.h"
 #include "hairfab/util/parallel.h"
 
 namespace hairfab::printable_stages {
@@ -56,13 +57,8 @@ Strands prepare_input(const Strands& strands, const TriMesh* head, const Printab
   r.input_points = strands.num_points();
   // Strands the reconstructions can use: at least two points and a nonzero
   // extent (single points and zero-length strands carry no direction).
-  std::vector<bool> keep(strands.num_strands(), false);
-  std::size_t kept = 0;
-  for (std::size_t s = 0; s < strands.num_strands(); ++s) {
-    const auto p = strands.strand(s);
-    for (std::size_t i = 1; i < p.size() && !keep[s]; ++i) keep[s] = p[i] != p[0];
-    kept += keep[s];
-  }
+  const std::vector<bool> keep = strands_with_extent(strands);
+  const std::size_t kept = std::count(keep.begin(), keep.end(), true);
   Strands used = strands.select(keep);
   r.used_strands = used.num_strands();
   if (used.empty())

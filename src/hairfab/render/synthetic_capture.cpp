@@ -4,6 +4,11 @@
 #include <cmath>
 #include <string>
 
+#include "hairfab/io/colmap.h"
+#include "hairfab/io/image_io.h"
+#include "hairfab/io/mesh_io.h"
+#include "hairfab/io/strand_io.h"
+#include "hairfab/render/capture_rig.h"
 #include "hairfab/render/dual_scattering.h"
 #include "hairfab/util/error.h"
 #include "hairfab/util/log.h"
@@ -109,6 +114,25 @@ void render_synthetic_capture(const HairScene& scene, const Scene& rig,
              timer.seconds(), " s");
     sink(i, view);
   }
+}
+
+void write_synthetic_capture(const HairScene& scene, const Strands& strands, const TriMesh* head,
+                             const Scene& rig, const SyntheticCaptureOptions& options,
+                             const std::filesystem::path& dir) {
+  for (const char* sub : {"images", "masks", "depth", "normals", "orientation"})
+    std::filesystem::create_directories(dir / sub);
+  io::write_colmap_text(rig, dir / "sparse" / "0");
+  io::write_strands(strands, dir / "strands.data");
+  if (head) io::write_mesh(*head, dir / "head.obj");
+  render_synthetic_capture(scene, rig, options, [&](std::size_t i, const SyntheticView& view) {
+    const std::string png = capture_view_name(i, ".png");
+    const std::string exr = capture_view_name(i, ".exr");
+    if (!view.color.empty()) io::write_linear_image(view.color, dir / "images" / png);
+    io::write_image(view.mask, dir / "masks" / png);
+    io::write_image(view.depth, dir / "depth" / exr);
+    io::write_image(view.normal, dir / "normals" / exr);
+    io::write_image(view.orientation, dir / "orientation" / exr);
+  });
 }
 
 }  // namespace hairfab

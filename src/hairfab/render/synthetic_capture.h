@@ -36,12 +36,15 @@
 #pragma once
 
 #include <cstdint>
+#include <filesystem>
 #include <functional>
 #include <optional>
 #include <vector>
 
 #include "hairfab/core/camera.h"
 #include "hairfab/core/image.h"
+#include "hairfab/core/strands.h"
+#include "hairfab/core/trimesh.h"
 #include "hairfab/render/hair_renderer.h"
 #include "hairfab/render/hair_scene.h"
 
@@ -92,5 +95,14 @@ std::optional<float> projected_orientation(const Camera& camera, const Eigen::Ve
 void render_synthetic_capture(const HairScene& scene, const Scene& rig,
                               const SyntheticCaptureOptions& options,
                               const std::function<void(std::size_t, const SyntheticView&)>& sink);
+
+// A capture folder, what `hairfab capture` and hairfab.capture write
+// (docs/render.md): sparse/0/ (the rig's cameras as a COLMAP text model),
+// strands.data, head.obj (when there is a head), and per view images/
+// (sRGB PNG, when options.render_images), masks/ (PNG), depth/, normals/
+// and orientation/ (EXR), named by capture_view_name. Throws IoError.
+void write_synthetic_capture(const HairScene& scene, const Strands& strands, const TriMesh* head,
+                             const Scene& rig, const SyntheticCaptureOptions& options,
+                             const std::filesystem::path& dir);
 
 }  // namespace hairfab

@@ -78,4 +78,13 @@ FilterResult filter_strands(const Strands& strands, const FilterOptions& options
   return r;
 }
 
+std::vector<bool> strands_with_extent(const Strands& strands) {
+  std::vector<bool> keep(strands.num_strands(), false);
+  for (std::size_t s = 0; s < strands.num_strands(); ++s) {
+    const auto p = strands.strand(s);
+    for (std::size_t i = 1; i < p.size() && !keep[s]; ++i) keep[s] = p[i] != p[0];
+  }
+  return keep;
+}
+
 }  // namespace hairfab

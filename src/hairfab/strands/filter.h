@@ -80,4 +80,10 @@ std::vector<double> strand_key_values(const Strands& strands, FilterKey key);
 
 FilterResult filter_strands(const Strands& strands, const FilterOptions& options);
 
+// Per strand: whether it has two distinct points. The others (single
+// points, zero-length strands) carry no direction for clustering,
+// calibration, alpha shapes or a surface; the printable reconstructions
+// drop them.
+std::vector<bool> strands_with_extent(const Strands& strands);
+
 }  // namespace hairfab

@@ -77,5 +77,16 @@ TEST(FilterTest, BadBoundsThrow) {
   EXPECT_THROW(filter_strands(in, {.max = std::nan("")}), InvalidArgument);
 }
 
+TEST(FilterTest, StrandsWithExtent) {
+  Strands s;
+  const std::vector<Vec3f> line = {Vec3f(0, 0, 0), Vec3f(0, -1, 0)};
+  const std::vector<Vec3f> still = {Vec3f(1, 1, 1), Vec3f(1, 1, 1), Vec3f(1, 1, 1)};
+  const std::vector<Vec3f> late = {Vec3f(2, 2, 2), Vec3f(2, 2, 2), Vec3f(2, 3, 2)};
+  const std::vector<Vec3f> single = {Vec3f(3, 3, 3)};
+  for (const auto* p : {&line, &still, &late, &single}) s.add_strand(*p);
+  EXPECT_EQ(strands_with_extent(s), (std::vector<bool>{true, false, true, false}));
+  EXPECT_TRUE(strands_with_extent(Strands{}).empty());
+}
+
 }  // namespace
 }  // namespace hairfab

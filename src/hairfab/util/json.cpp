@@ -54,7 +54,8 @@ void flatten_json(const Json& j, const std::string& prefix, std::vector<std::pai
       std::string text;
       for (std::size_t i = 0; i < v.size(); ++i) {
         if (v[i].is_structured()) throw_field_error(path, "expects numbers in its list");
-        text += (i ? "," : "") + leaf_text(v[i]);
+        if (i) text += ',';
+        text += leaf_text(v[i]);
       }
       out.emplace_back(path, text);
     } else {

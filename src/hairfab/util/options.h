@@ -55,7 +55,10 @@ std::string scalar_text(const T& value) {
     return value;
   } else {  // number array
     std::string s;
-    for (std::size_t i = 0; i < kNumberArraySize<T>; ++i) s += (i ? "," : "") + scalar_text(value[i]);
+    for (std::size_t i = 0; i < kNumberArraySize<T>; ++i) {
+      if (i) s += ',';
+      s += scalar_text(value[i]);
+    }
     return s;
   }
 }
