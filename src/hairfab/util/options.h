@@ -73,6 +73,40 @@ std::string type_name() {
   else return "float[" + std::to_string(kNumberArraySize<T>) + "]";
 }
 
+// Whether a value satisfies its declaration (the conditions check_scalar
+// reports on).
+template <class T>
+bool scalar_in_range(const T& value, const FieldInfo& info) {
+  if constexpr (std::is_arithmetic_v<T> && !std::is_same_v<T, bool>) {
+    const double x = static_cast<double>(value);
+    if (std::is_floating_point_v<T> && (std::isnan(x) || (!info.allow_infinite && std::isinf(x))))
+      return false;
+    const bool below = info.min && (info.min_exclusive ? !(x > *info.min) : x < *info.min);
+    const bool above = info.max && (info.max_exclusive ? !(x < *info.max) : x > *info.max);
+    return !below && !above;
+  } else if constexpr (IsNumberArray<T>::value) {
+    for (const auto& x : value)
+      if (!scalar_in_range(x, info)) return false;
+  }
+  return true;
+}
+
+// Visits every field without building its path: validate_fields' fast pass
+// (options are validated per BSDF construction, i.e. per ray hit).
+struct FieldsInRange {
+  bool ok = true;
+  template <class M>
+  void operator()(std::string_view, const M& member, const FieldInfo& info = {}) {
+    if constexpr (Described<M>) {
+      M::fields(member, *this);
+    } else if constexpr (IsOptional<M>::value) {
+      ok = ok && (!member || scalar_in_range(*member, info));
+    } else {
+      ok = ok && scalar_in_range(member, info);
+    }
+  }
+};
+
 template <class T>
 void check_scalar(const std::string& path, const T& value, const FieldInfo& info) {
   if constexpr (std::is_arithmetic_v<T> && !std::is_same_v<T, bool>) {
@@ -135,6 +169,9 @@ T parse_scalar(const std::string& path, std::string_view text) {
 // struct ("chen"), or "" at the top level.
 template <Described T>
 void validate_fields(const T& options, const std::string& prefix = "") {
+  detail::FieldsInRange in_range;
+  T::fields(options, in_range);
+  if (in_range.ok) return;
   for_each_field(options, [](const std::string& path, const auto& value, const FieldInfo& info) {
     using V = std::remove_cvref_t<decltype(value)>;
     if constexpr (IsOptional<V>::value) {
