@@ -83,6 +83,26 @@ TEST(AtomicWrite, TargetAppearsOnlyWhenComplete) {
   EXPECT_EQ(names_in(dir.path()), std::set<std::string>{"new.txt"});
 }
 
+// With fsync before the rename (HAIRFAB_DURABLE_WRITES=1), both entry points
+// behave the same: the new contents in place, no temporary, the old file
+// kept when the writer fails.
+TEST(AtomicWrite, DurableWritesReplaceTheSameWay) {
+  const bool was = durable_writes();
+  set_durable_writes(true);
+  testing::TempDir dir;
+  const fs::path target = dir / "notes.txt";
+  write_bytes_atomically(target, "first");
+  EXPECT_EQ(contents(target), "first");
+  write_file_atomically(target, [](const fs::path& temp) { write_bytes_atomically(temp, "second"); });
+  EXPECT_EQ(contents(target), "second");
+  EXPECT_THROW(write_file_atomically(target, [](const fs::path&) { throw std::runtime_error("no"); }),
+               std::runtime_error);
+  EXPECT_EQ(contents(target), "second");
+  write_strands(testing::make_helix_strands(3, 5), dir / "hair.data");
+  EXPECT_EQ(names_in(dir.path()), (std::set<std::string>{"hair.data", "notes.txt"}));
+  set_durable_writes(was);
+}
+
 TEST(AtomicWrite, MissingFolderGivesAClearIoError) {
   testing::TempDir dir;
   const fs::path missing = dir / "no/such/folder";
