@@ -70,6 +70,10 @@ check tubify_default_check 0 'printable' -- "$HF" check "$T/tubes_auto.stl" --no
 check tubify_zero_radius 2 '--radius: radius must be > 0, got 0' -- "$HF" tubify "$T/few.obj" --radius 0 -o "$T/x.stl"
 check check_head 0 'printable' -- "$HF" check "$T/head.obj"
 check check_json 0 '"closed": true' -- "$HF" check --json "$T/head.3mf"
+# Two disjoint cubes: printable as two solids, not as one (--single-shell).
+check two_cubes 0 '' -- bash -c "for dx in 0 3; do for v in '0 0 0' '1 0 0' '1 1 0' '0 1 0' '0 0 1' '1 0 1' '1 1 1' '0 1 1'; do set -- \$v; echo \"v \$((\$1 + dx)) \$2 \$3\"; done; done > '$T/two.obj'; for o in 0 8; do for f in '1 3 2' '1 4 3' '5 6 7' '5 7 8' '1 2 6' '1 6 5' '2 3 7' '2 7 6' '3 4 8' '3 8 7' '4 1 5' '4 5 8'; do set -- \$f; echo \"f \$((\$1 + o)) \$((\$2 + o)) \$((\$3 + o))\"; done; done >> '$T/two.obj'"
+check check_two_shells 0 '"shells": 2' -- "$HF" check --json --no-self-intersections "$T/two.obj"
+check check_single_shell 1 '2 shells, one required' -- "$HF" check --single-shell --no-self-intersections "$T/two.obj"
 # Overlapping tubes are the naive baseline's failure (Chen Fig. 2b): not printable.
 check check_tubes 1 'self_intersecting_pairs +[1-9]' -- "$HF" check "$T/tubes.ply"
 # Wall thickness at print size: the head at 20 cm is solid; shrunk to half a

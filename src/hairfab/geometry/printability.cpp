@@ -116,7 +116,7 @@ void PrintabilityOptions::validate(const std::string& path) const { validate_fie
 bool PrintabilityReport::printable() const {
   return closed && edge_manifold && vertex_manifold && oriented && positive_volume &&
          no_self_intersections && no_degenerate_faces && shells > 0 &&
-         (!thickness_checked || thick_enough);
+         (!single_shell_required || shells == 1) && (!thickness_checked || thick_enough);
 }
 
 PrintabilityReport check_printability(const TriMesh& mesh, const PrintabilityOptions& options) {
@@ -133,6 +133,7 @@ PrintabilityReport check_printability(const TriMesh& mesh, const PrintabilityOpt
   r.non_manifold_vertices = nm_vertices.size();
   r.inconsistent_edges = topo.num_inconsistently_oriented_edges();
   topo.face_components(&r.shells);
+  r.single_shell_required = options.single_shell;
   r.volume = mesh.signed_volume();
   r.area = mesh.area();
 
@@ -143,6 +144,9 @@ PrintabilityReport check_printability(const TriMesh& mesh, const PrintabilityOpt
   r.positive_volume = r.volume > 0.0;
 
   if (mesh.faces.empty()) r.problems.push_back("mesh has no faces");
+  if (options.single_shell && r.shells > 1)
+    r.problems.push_back(std::to_string(r.shells) +
+                         " shells, one required (a floating piece falls off the print)");
   if (!r.closed)
     r.problems.push_back(std::to_string(r.boundary_edges) + " boundary edges (mesh not closed)");
   add_problems(r.problems, "non-manifold edge", nm_edges, max_rep);

@@ -45,6 +45,9 @@ struct PrintabilityOptions {
   // The mesh passes when at most this fraction of its area is thinner than
   // min_wall_mm (strand tips taper: a small fraction is normal).
   double max_thin_fraction = 0.05;
+  // Require a single shell (edge-connected face component): a part that
+  // floats apart from the rest, such as a flyaway lock, falls off the print.
+  bool single_shell = false;
   // At most this many lines of each kind of problem in the report's
   // `problems` list (counts are always complete).
   std::size_t max_reported = 20;
@@ -64,6 +67,9 @@ struct PrintabilityOptions {
     v("max_thin_fraction", s.max_thin_fraction,
       {.min = 0, .max = 1, .help = "largest accepted area fraction thinner than the minimum wall",
        .flag = "max-thin"});
+    v("single_shell", s.single_shell,
+      {.help = "fail a mesh of more than one shell (a floating piece falls off the print)",
+       .flag = "single-shell"});
     v("max_reported", s.max_reported, {.help = "at most this many problem lines of each kind"});
   }
   // Throws InvalidArgument naming the field.
@@ -90,6 +96,7 @@ struct PrintabilityReport {
   // kMaxListedIntersectingFaces (a local repair's starting set).
   std::vector<std::uint32_t> self_intersecting_faces;
   std::size_t shells = 0;  // edge-connected face components
+  bool single_shell_required = false;  // PrintabilityOptions::single_shell
   double volume = 0.0;     // signed, in mesh units^3
   double area = 0.0;
   // Thickness at print size (when PrintabilityOptions::print_height_mm > 0).
@@ -106,7 +113,8 @@ struct PrintabilityReport {
   std::vector<std::string> problems;
 
   // All the checks passed (and the mesh has at least one face); thickness
-  // counts only when it was checked.
+  // counts only when it was checked, the shell count only when one shell
+  // was required.
   bool printable() const;
 
   // JSON (hairfab check --json, the printable report): `printable` first;
@@ -124,6 +132,7 @@ struct PrintabilityReport {
     v("no_self_intersections", s.no_self_intersections);
     v("no_degenerate_faces", s.no_degenerate_faces);
     v("shells", s.shells);
+    v("single_shell_required", s.single_shell_required);
     v("volume", s.volume);
     v("area", s.area);
     v("boundary_edges", s.boundary_edges);

@@ -92,6 +92,13 @@ TEST(Printability, DisjointBoxesAreTwoShells) {
   EXPECT_TRUE(r.no_self_intersections);
   EXPECT_NEAR(r.volume, 2.0, 1e-6);
   EXPECT_TRUE(r.printable());
+  // Asked for one solid, the second box is a piece that falls off the print.
+  const PrintabilityReport one = check_printability(m, {.single_shell = true});
+  EXPECT_FALSE(one.printable());
+  EXPECT_TRUE(one.single_shell_required);
+  ASSERT_FALSE(one.problems.empty());
+  EXPECT_NE(one.problems[0].find("2 shells, one required"), std::string::npos) << one.problems[0];
+  EXPECT_TRUE(check_printability(unit_box(), {.single_shell = true}).printable());
 }
 
 TEST(Printability, OverlappingBoxesSelfIntersect) {
