@@ -106,8 +106,17 @@ TriMesh reconstruct_chen(const Strands& input, const TriMesh* head, const ChenOp
   }
   {
     ScopedStage stage(run, "scalp_offset");
+    ScalpOffsetStats offset;
     compensate_scalp_offset(points, strands, calibrated_head ? &*calibrated_head : nullptr,
-                            options.scalp_offset);
+                            options.scalp_offset, &offset);
+    st.scalp_offset_unit = unit_name(offset.unit);
+    st.scalp_offset_moved = offset.moved_points;
+    if (offset.unit_assumed && options.scalp_offset.distance == ScalpDistance::kMetres) {
+      log_warning("chen: the strands' unit is unknown; eq. 2 (scalp offset) takes them to be in ",
+                  unit_name(offset.unit), " (the unit that makes the hairstyle head-sized); ",
+                  "set the unit in the file, or --set chen.scalp_offset.distance=normalised");
+      if (run) run->add_event("scalp_offset.assumed_unit", {{"unit", std::string(unit_name(offset.unit))}});
+    }
   }
   TriMesh mesh;
   {

@@ -55,6 +55,8 @@ struct ChenStats {
   std::size_t filtered_strands = 0;  // kept by eq. 1
   std::size_t contour_points = 0;
   Calibration calibration;
+  std::string scalp_offset_unit;         // of eq. 2's dis ("m", ...; assumed when the strands' is unknown)
+  std::size_t scalp_offset_moved = 0;    // contour points eq. 2 displaced
 
   template <class Self, class V>
   static void fields(Self& s, V& v) {
@@ -64,6 +66,8 @@ struct ChenStats {
     v("calibration_up", s.calibration.up);
     v("calibration_front", s.calibration.front);
     v("calibration_detected", s.calibration.detected);
+    v("scalp_offset_unit", s.scalp_offset_unit);
+    v("scalp_offset_moved", s.scalp_offset_moved);
   }
 };
 

@@ -13,8 +13,9 @@
 // union of the cluster boundaries of I_i. A strand point that is a boundary
 // point in all three B_i is an outer contour point: internal boundaries
 // differ between the three clusterings and drop out of the intersection.
-// Its normal is the normalised mean of its three normals (points whose
-// normals disagree, mean shorter than min_normal_agreement, are dropped).
+// Its normal is the normalised mean of its three normals. Optionally (not
+// in the paper; off by default) points whose three normals disagree, mean
+// shorter than min_normal_agreement, are dropped.
 //
 // Alpha shapes of all strand points (~1M for 10k strands) would dominate
 // the time, so strands are first resampled to point_spacing; the same
@@ -63,8 +64,9 @@ struct ContourOptions {
   // larger gives smoother, more closed cluster surfaces.
   double alpha_scale = 1.0;
   // Mean of the three unit normals must be at least this long to keep a
-  // point.
-  double min_normal_agreement = 0.3;
+  // point; 0 = keep all (Chen et al. have no such filter; see
+  // docs/printable.md for what 0.3 changes).
+  double min_normal_agreement = 0.0;
 
   template <class Self, class V>
   static void fields(Self& s, V& v) {
@@ -81,7 +83,8 @@ struct ContourOptions {
                                      .help = "multiplies each cluster's optimal alpha",
                                      .ref = "Xu & Harada's automatic alpha (Chen et al. [26]): 1"});
     v("min_normal_agreement", s.min_normal_agreement,
-      {.min = 0, .max = 1, .help = "a contour point's mean of three unit normals must be this long"});
+      {.min = 0, .max = 1, .help = "drop contour points whose mean of three unit normals is shorter (0 = off)",
+       .ref = "not in Chen et al.: off"});
   }
   void validate(const std::string& path = "contour") const;
 };

@@ -75,9 +75,12 @@ TEST_P(EveryMethod, GivesAPrintableMeshWithADirectionField) {
   ASSERT_EQ(mesh.directions.size(), mesh.num_vertices());
   for (const Vec3f& d : mesh.directions) ASSERT_NEAR(d.norm(), 1.f, 1e-4f);
   // The surface stays close to the strands: the mean strand-surface distance
-  // is a small fraction of the hairstyle's size (~25 cm).
+  // is a small fraction of the hairstyle's size (~25 cm). Chen et al.'s
+  // eq. 2 moves every contour point within a metre of the scalp outward by
+  // up to beta (1/10 of the scalp's length, ~2 cm here).
   ASSERT_TRUE(report.fidelity.has_value());
-  EXPECT_LT(report.fidelity->mean_distance, 2.0);  // cm
+  EXPECT_LT(report.fidelity->mean_distance, GetParam() == PrintableMethod::kChen ? 3.0 : 2.0);  // cm
+  EXPECT_GT(report.fidelity->covered_fraction, 0.9);
   EXPECT_GT(report.fidelity->direction_agreement, 0.5);
   EXPECT_FALSE(report.run.stages.empty());
   EXPECT_EQ(report.run.counter("output_faces"), std::int64_t(mesh.num_faces()));
@@ -136,8 +139,8 @@ TEST(PrintableOptionsTest, ErrorsNameTheDottedPath) {
   o.chen.calibration.up = "sideways";
   EXPECT_EQ(error_of([&] { o.validate(); }).rfind("chen.calibration.up: 'sideways'", 0), 0u);
   o = {};
-  o.voxel.iso = 1;  // the range says [0, 1] with 0 excluded; the rule says < 1
-  EXPECT_EQ(error_of([&] { o.validate(); }), "voxel.iso must be < 1, got 1");
+  o.sdf.particle_radius_voxels = 2;  // each in range; together r = R
+  EXPECT_EQ(error_of([&] { o.validate(); }), "sdf.particle_radius_voxels must be below the kernel radius (2 voxels), got 2");
   o = {};
   o.chen.poisson.trim_density_quantile = 1;
   EXPECT_EQ(error_of([&] { o.validate(); }), "chen.poisson.trim_density_quantile must be < 1, got 1");

@@ -68,13 +68,20 @@ FidelityMetrics measure_fidelity(const TriMesh& mesh, const Strands& strands,
   for (const Vec3f& p : strands.points) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
   const float band = float(options.direction_band) * (hi - lo).norm();
   const bool has_directions = mesh.directions.size() == mesh.num_vertices();
+  m.coverage_distance =
+      options.coverage_distance > 0 ? options.coverage_distance : double(hi.y() - lo.y()) / 250.0;
+  const float covered_within = float(m.coverage_distance);
+  const bool closed = distance.is_closed();
 
   std::vector<double> forward(count);
   std::vector<float> agreement(count, -1.f);
+  std::vector<char> covered(count, 0);
   parallel_for(0, count, [&](std::size_t k) {
     const std::size_t i = k * stride;
     const MeshDistance::Closest c = distance.closest(strands.points[i]);
     forward[k] = c.distance;
+    covered[k] = c.distance <= covered_within ||
+                 (closed && (strands.points[i] - c.point).dot(c.normal) < 0.f);
     if (!has_directions || c.distance > band || tangents[i].isZero()) return;
     const Face& f = mesh.faces[c.face];
     const Vec3f w = barycentric(c.point, mesh.positions[f[0]], mesh.positions[f[1]],
@@ -98,6 +105,8 @@ FidelityMetrics measure_fidelity(const TriMesh& mesh, const Strands& strands,
   for (float a : agreement)
     if (a >= 0) sum += a, ++m.direction_samples;
   if (m.direction_samples > 0) m.direction_agreement = sum / double(m.direction_samples);
+  m.covered_fraction =
+      double(std::count(covered.begin(), covered.end(), char(1))) / double(count);
   return m;
 }
 

@@ -7,6 +7,11 @@
 //   remeshing spreads evenly) to the nearest strand point: surface the
 //   method invented where there is no hair.
 // - The symmetric Hausdorff distance, the larger of the two maxima.
+// - Coverage: the fraction of strand points inside the surface or within
+//   coverage_distance of it (issue 10: a surface that cuts away the sparse
+//   fringe must not score well on the mean). Inside is judged by the closest
+//   feature's angle-weighted pseudo-normal, on closed meshes only (on an
+//   open one only the distance counts).
 // - Direction-field agreement: for strand points within direction_band of
 //   the surface, the mean |cos| between the strand tangent and the mesh's
 //   direction field interpolated (barycentrically) at the closest surface
@@ -30,6 +35,10 @@ struct FidelityOptions {
   // Band for the direction agreement, as a fraction of the strands'
   // bounding-box diagonal.
   double direction_band = 0.01;
+  // Coverage distance in strand units; 0 = auto: 1/250 of the strands'
+  // bounding-box height, the 0.8 mm wall of a 200 mm print (make_printable
+  // passes its own min_wall_mm at its print scale).
+  double coverage_distance = 0.0;
 
   template <class Self, class V>
   static void fields(Self& s, V& v) {
@@ -38,6 +47,9 @@ struct FidelityOptions {
     v("direction_band", s.direction_band,
       {.min = 0, .min_exclusive = true,
        .help = "strand points within this fraction of the bounding-box diagonal count for the direction agreement"});
+    v("coverage_distance", s.coverage_distance,
+      {.min = 0, .help = "strand points inside or this close to the surface are covered, strand units "
+                         "(0 = 1/250 of the strands' height: 0.8 mm at 200 mm)"});
   }
   void validate(const std::string& path = "fidelity") const;
 };
@@ -55,6 +67,10 @@ struct FidelityMetrics {
   // or no strand point lies within the band.
   double direction_agreement = -1;
   std::size_t direction_samples = 0;
+  // Fraction of the evaluated strand points inside or within
+  // coverage_distance (strand units, as used) of the surface.
+  double covered_fraction = 0;
+  double coverage_distance = 0;
 
   // JSON keys (hairfab compare --json, the printable report): the reverse
   // distances are "*_reverse_distance"; direction_agreement is null when
@@ -75,6 +91,8 @@ struct FidelityMetrics {
         s.direction_agreement >= 0 ? std::optional<double>(s.direction_agreement) : std::nullopt;
     v("direction_agreement", agreement, {.help = "mean |cos| of strand tangent and direction field"});
     v("direction_samples", s.direction_samples);
+    v("covered_fraction", s.covered_fraction, {.help = "strand points inside or within coverage_distance"});
+    v("coverage_distance", s.coverage_distance);
   }
 };
 

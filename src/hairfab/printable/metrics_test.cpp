@@ -28,6 +28,38 @@ Strands strands_above(float d, std::size_t n) {
   return s;
 }
 
+TEST(Fidelity, CoverageCountsPointsInsideOrWithinTheDistance) {
+  // Points 0.25 above the top face: covered at a distance of 0.3, not at 0.2.
+  FidelityOptions o;
+  o.coverage_distance = 0.3;
+  EXPECT_DOUBLE_EQ(measure_fidelity(unit_box(), strands_above(0.25f, 5), o).covered_fraction, 1.0);
+  o.coverage_distance = 0.2;
+  EXPECT_DOUBLE_EQ(measure_fidelity(unit_box(), strands_above(0.25f, 5), o).covered_fraction, 0.0);
+  // Points 0.5 below the top face are inside the box, far from its surface.
+  EXPECT_DOUBLE_EQ(measure_fidelity(unit_box(), strands_above(-0.5f, 5), o).covered_fraction, 1.0);
+  // Half the strands inside, half 0.25 above: half covered.
+  Strands mixed = strands_above(-0.5f, 4);
+  const Strands above = strands_above(0.25f, 4);
+  for (std::size_t s = 0; s < above.num_strands(); ++s) {
+    const auto pts = above.strand(s);
+    mixed.add_strand(std::vector<Vec3f>(pts.begin(), pts.end()));
+  }
+  const FidelityMetrics m = measure_fidelity(unit_box(), mixed, o);
+  EXPECT_DOUBLE_EQ(m.covered_fraction, 0.5);
+  EXPECT_DOUBLE_EQ(m.coverage_distance, 0.2);
+  // Auto: 1/250 of the strands' height (here 0.75).
+  o.coverage_distance = 0;
+  EXPECT_NEAR(measure_fidelity(unit_box(), mixed, o).coverage_distance, 0.75 / 250, 1e-7);
+  // An open mesh (the box less two faces) judges by distance only: the
+  // points inside, all >= 0.2 from every face, are not covered at 0.1.
+  TriMesh open = unit_box();
+  open.faces.pop_back();
+  open.faces.pop_back();
+  o.coverage_distance = 0.1;
+  EXPECT_DOUBLE_EQ(measure_fidelity(unit_box(), strands_above(-0.5f, 5), o).covered_fraction, 1.0);
+  EXPECT_DOUBLE_EQ(measure_fidelity(open, strands_above(-0.5f, 5), o).covered_fraction, 0.0);
+}
+
 TEST(Fidelity, DistancesAreExactForPointsAboveAFace) {
   const FidelityMetrics m = measure_fidelity(unit_box(), strands_above(0.25f, 5));
   EXPECT_EQ(m.strand_points, 45u);

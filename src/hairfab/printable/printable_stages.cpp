@@ -278,10 +278,15 @@ void check(const TriMesh& mesh, std::optional<PrintabilityReport> checked, const
 void metrics(const TriMesh& mesh, const Strands& used, const PrintableOptions& options, PrintableReport& r) {
   if (!options.measure) return;
   ScopedStage stage(&r.run, "metrics");
-  r.fidelity = measure_fidelity(mesh, used, options.fidelity);
+  FidelityOptions fidelity = options.fidelity;
+  // Covered: within the printable wall of the surface at print size.
+  if (!(fidelity.coverage_distance > 0)) fidelity.coverage_distance = options.min_wall_mm / r.mm_per_unit;
+  r.fidelity = measure_fidelity(mesh, used, fidelity);
   r.run.set_metric("mean_distance_mm", r.fidelity->mean_distance * r.mm_per_unit);
   r.run.set_metric("std_distance_mm", r.fidelity->std_distance * r.mm_per_unit);
   r.run.set_metric("hausdorff_mm", r.fidelity->hausdorff * r.mm_per_unit);
+  r.run.set_metric("mean_reverse_mm", r.fidelity->mean_reverse * r.mm_per_unit);
+  r.run.set_metric("covered_fraction", r.fidelity->covered_fraction);
 }
 
 std::optional<PrintableOptions> thin_retry_options(const PrintableOptions& options, const PrintableReport& failed) {

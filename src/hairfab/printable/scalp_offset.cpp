@@ -97,8 +97,30 @@ double scalp_longitudinal_length(const Strands& calibrated) {
   return static_cast<double>(hi - lo);
 }
 
+LengthUnit assumed_length_unit(const Strands& strands) {
+  if (strands.unit != LengthUnit::kUnknown) return strands.unit;
+  Vec3f lo = Vec3f::Constant(std::numeric_limits<float>::max()), hi = -lo;
+  for (const Vec3f& p : strands.points) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  const double diag = strands.points.empty() ? 0.0 : double((hi - lo).norm());
+  constexpr LengthUnit kCandidates[] = {LengthUnit::kMeter, LengthUnit::kCentimeter,
+                                        LengthUnit::kMillimeter};
+  LengthUnit nearest = LengthUnit::kMeter;
+  double nearest_log = HUGE_VAL;
+  for (const LengthUnit u : kCandidates) {
+    const double metres = diag * unit_scale(u, LengthUnit::kMeter);
+    if (metres >= 0.1 && metres <= 3.0) return u;
+    const double off = metres > 0 ? std::abs(std::log(metres / 0.5)) : HUGE_VAL;
+    if (off < nearest_log) nearest_log = off, nearest = u;
+  }
+  return nearest;
+}
+
 void compensate_scalp_offset(OrientedPoints& points, const Strands& calibrated,
-                             const TriMesh* head, const ScalpOffsetOptions& options) {
+                             const TriMesh* head, const ScalpOffsetOptions& options,
+                             ScalpOffsetStats* stats) {
+  ScalpOffsetStats local;
+  ScalpOffsetStats& st = stats ? *stats : local;
+  st = ScalpOffsetStats{};
   options.validate();
   if (points.normals.size() != points.points.size())
     throw InvalidData("points: " + std::to_string(points.points.size()) + " points but " +
@@ -108,7 +130,10 @@ void compensate_scalp_offset(OrientedPoints& points, const Strands& calibrated,
   if (roots.empty()) throw InvalidData("strands: no roots, the scalp is unknown");
   const double length = scalp_longitudinal_length(calibrated);
   const double beta = options.beta_fraction * length;
+  st.beta = beta;
   if (!(beta > 0)) return;
+  st.unit = assumed_length_unit(calibrated);
+  st.unit_assumed = calibrated.unit == LengthUnit::kUnknown;
 
   const detail::PointIndex root_index(roots);
   std::optional<TriMesh> scalp;
@@ -120,17 +145,22 @@ void compensate_scalp_offset(OrientedPoints& points, const Strands& calibrated,
   std::unique_ptr<MeshDistance> scalp_distance;
   if (scalp) scalp_distance = std::make_unique<MeshDistance>(*scalp);
 
-  // dis(i): distance to the scalp over the largest such distance.
   const std::size_t n = points.size();
   std::vector<float> d(n);
   parallel_for(0, n, [&](std::size_t i) {
     d[i] = scalp_distance ? scalp_distance->closest(points.points[i]).distance
                           : root_index.distance(points.points[i]);
   });
+  // dis(i): the distance in metres, clamped to [0, 1] (eq. 2 as the paper
+  // states it), or over the largest distance (normalised).
   const float max_d = *std::max_element(d.begin(), d.end());
+  const double to_dis = options.distance == ScalpDistance::kMetres
+                            ? unit_scale(st.unit, LengthUnit::kMeter)
+                            : (max_d > 0 ? 1.0 / max_d : 0.0);
   for (std::size_t i = 0; i < n; ++i) {
-    const double dis = max_d > 0 ? static_cast<double>(d[i]) / max_d : 0.0;
+    const double dis = std::min(1.0, static_cast<double>(d[i]) * to_dis);
     const double w = beta * (1.0 - dis) * (1.0 - dis);
+    if (w > 0) ++st.moved_points;
     points.points[i] += static_cast<float>(w) * points.normals[i];
   }
 }

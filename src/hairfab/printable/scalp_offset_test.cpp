@@ -27,14 +27,16 @@ TEST(ScalpOffsetTest, LongitudinalLengthIsTheRootsExtentAlongZ) {
   EXPECT_EQ(scalp_longitudinal_length(Strands{}), 0.0);
 }
 
-TEST(ScalpOffsetTest, DisplacementFollowsEquation2WithRootsAsScalp) {
+TEST(ScalpOffsetTest, NormalisedDisplacementFollowsEquation2WithRootsAsScalp) {
   const Strands s = line_of_roots();
   OrientedPoints p;
   // On the scalp (at a root), halfway, and farthest (distance 4 from the
   // nearest root).
   p.points = {Vec3f(0, 1, 0), Vec3f(2, 1, 0), Vec3f(0, 5, 0)};
   p.normals = {Vec3f(0, 1, 0), Vec3f(1, 0, 0), Vec3f(0, 0, 1)};
-  compensate_scalp_offset(p, s, nullptr);
+  ScalpOffsetOptions normalised;
+  normalised.distance = ScalpDistance::kNormalised;
+  compensate_scalp_offset(p, s, nullptr, normalised);
   const float beta = 1.f;
   EXPECT_NEAR((p.points[0] - Vec3f(0, 1 + beta, 0)).norm(), 0.f, 1e-5f);       // (1 - 0)^2
   EXPECT_NEAR((p.points[1] - Vec3f(2 + beta / 4, 1, 0)).norm(), 0.f, 1e-5f);   // (1 - 1/2)^2
@@ -44,7 +46,7 @@ TEST(ScalpOffsetTest, DisplacementFollowsEquation2WithRootsAsScalp) {
   OrientedPoints q;
   q.points = {Vec3f(0, 1, 0), Vec3f(0, 5, 0)};
   q.normals = {Vec3f(0, 1, 0), Vec3f(0, 1, 0)};
-  ScalpOffsetOptions o;
+  ScalpOffsetOptions o = normalised;
   o.beta_fraction = 0.3;
   OrientedPoints q3 = q;
   compensate_scalp_offset(q3, s, nullptr, o);
@@ -57,6 +59,50 @@ TEST(ScalpOffsetTest, DisplacementFollowsEquation2WithRootsAsScalp) {
   o.beta_fraction = 0;
   compensate_scalp_offset(q0, s, nullptr, o);
   EXPECT_EQ(q0.points, q.points);
+}
+
+TEST(ScalpOffsetTest, PaperDisplacementMeasuresDisInMetresClampedToOne) {
+  // The same roots in centimetres: dis = distance / 100, so the offset
+  // fades over a metre, whatever the farthest point.
+  Strands s = line_of_roots();
+  s.unit = LengthUnit::kCentimeter;
+  OrientedPoints p;
+  p.points = {Vec3f(0, 1, 0), Vec3f(50, 1, 0), Vec3f(150, 1, 0)};
+  p.normals = {Vec3f(0, 1, 0), Vec3f(1, 0, 0), Vec3f(1, 0, 0)};
+  ScalpOffsetStats stats;
+  compensate_scalp_offset(p, s, nullptr, {}, &stats);
+  const float beta = 1.f;  // 1/10 of the 10 cm longitudinal length
+  EXPECT_NEAR(p.points[0].y(), 1 + beta, 1e-5f);           // dis 0
+  EXPECT_NEAR(p.points[1].x(), 50 + beta / 4, 1e-4f);      // dis 0.5
+  EXPECT_NEAR(p.points[2].x(), 150.f, 1e-6f);              // dis clamped to 1
+  EXPECT_EQ(stats.unit, LengthUnit::kCentimeter);
+  EXPECT_FALSE(stats.unit_assumed);
+  EXPECT_EQ(stats.moved_points, 2u);
+  EXPECT_DOUBLE_EQ(stats.beta, 1.0);
+
+  // Unknown unit: the one that makes the hairstyle head-sized (a 10-unit
+  // diagonal is 10 cm), and the stats say it was assumed.
+  s.unit = LengthUnit::kUnknown;
+  OrientedPoints q = p;
+  compensate_scalp_offset(q, s, nullptr, {}, &stats);
+  EXPECT_EQ(stats.unit, LengthUnit::kCentimeter);
+  EXPECT_TRUE(stats.unit_assumed);
+}
+
+TEST(ScalpOffsetTest, AssumedUnitMakesTheHairstyleHeadSized) {
+  auto diagonal = [](float d, LengthUnit unit) {
+    Strands s;
+    const std::vector<Vec3f> pts = {Vec3f(0, 0, 0), Vec3f(d, 0, 0)};
+    s.add_strand(pts);
+    s.unit = unit;
+    return assumed_length_unit(s);
+  };
+  EXPECT_EQ(diagonal(0.44f, LengthUnit::kUnknown), LengthUnit::kMeter);        // sintel.tfx
+  EXPECT_EQ(diagonal(43.f, LengthUnit::kUnknown), LengthUnit::kCentimeter);
+  EXPECT_EQ(diagonal(307.f, LengthUnit::kUnknown), LengthUnit::kMillimeter);   // testhair1.tfx
+  EXPECT_EQ(diagonal(1e6f, LengthUnit::kUnknown), LengthUnit::kMillimeter);    // nearest 0.5 m
+  EXPECT_EQ(diagonal(1e-3f, LengthUnit::kUnknown), LengthUnit::kMeter);
+  EXPECT_EQ(diagonal(366.f, LengthUnit::kCentimeter), LengthUnit::kCentimeter);  // as declared
 }
 
 TEST(ScalpOffsetTest, HeadMeshScalpIsTheFacesUnderTheRoots) {
@@ -76,8 +122,10 @@ TEST(ScalpOffsetTest, HeadMeshScalpIsTheFacesUnderTheRoots) {
   p.points = {Vec3f(0.1f, 1, 0.1f), Vec3f(0, -1.2f, 0), Vec3f(0, 3.4f, 0)};
   p.normals = {Vec3f(0, 1, 0), Vec3f(0, -1, 0), Vec3f(0, 1, 0)};
   OrientedPoints with_head = p, with_roots = p;
-  compensate_scalp_offset(with_head, s, &head);
-  compensate_scalp_offset(with_roots, s, nullptr);
+  ScalpOffsetOptions normalised;
+  normalised.distance = ScalpDistance::kNormalised;
+  compensate_scalp_offset(with_head, s, &head, normalised);
+  compensate_scalp_offset(with_roots, s, nullptr, normalised);
   const float beta = 0.16f;
   EXPECT_NEAR(with_head.points[0].y(), 1.f + beta, 1e-5f);  // on the scalp: full beta
   const float dis = 2.2f / 2.4f;

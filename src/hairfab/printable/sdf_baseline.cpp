@@ -1,38 +1,27 @@
-// Baseline `sdf` (Chen et al. Fig. 9c, their reference [30]): spheres
-// centred on points sampled along the strands, rasterised into a
-// narrow-band signed distance field (OpenVDB ParticlesToLevelSet, a CSG
-// union), closed morphologically and meshed at the zero level.
+// Baseline `sdf`: Zhu & Bridson's particle surface; see sdf_baseline.h.
 //
-// Closing (dilation by c, then erosion by c) of a union of spheres of
-// radius r: the dilation of a union of balls is the union of the dilated
-// balls, so the spheres are rasterised directly with radius r + c and only
-// the erosion remains. The rasterised field is not a distance inside (a
-// minimum over spheres underestimates the depth between them, exactly where
-// the closing builds its bridges), so it is first rebuilt into a true
-// signed distance field over its narrow band, which is made c + 2 voxels
-// deep (OpenVDB sdfToSdf: fast sweeping, Zhao 2005, solves the eikonal
-// equation from the zero crossing), and the eroded surface is its level -c.
-// This is the exact erosion up to the voxel discretisation, and much faster
-// than a level-set motion by c (LevelSetFilter::offset: CFL-limited steps,
-// each renormalising the band) or a rebuild through a mesh.
+// The sums are splatted from each particle to the voxels within R (the
+// kernel's support), in per-thread sparse grids that are then added: the
+// weight sum_i w_i and sum_i w_i (x_i - x), relative to the voxel centre x
+// so that float keeps the precision of a voxel far from the origin. With
+// one radius for every particle, r_bar = r.
 #include "hairfab/printable/sdf_baseline.h"
 #include "hairfab/printable/vdb_iso_surface.h"
 
 #include <openvdb/openvdb.h>
-#include <openvdb/tools/FastSweeping.h>
-#include <openvdb/tools/ParticlesToLevelSet.h>
-#include <openvdb/tools/VolumeToMesh.h>
+#include <openvdb/tools/Composite.h>
 
 #include <algorithm>
 #include <cmath>
 #include <mutex>
 #include <string>
-#include <utility>
+#include <thread>
 #include <vector>
 
 #include "hairfab/printable/voxel_baseline.h"
 #include "hairfab/util/error.h"
 #include "hairfab/util/options.h"
+#include "hairfab/util/parallel.h"
 
 namespace hairfab {
 namespace {
@@ -42,81 +31,95 @@ void init_openvdb() {
   std::call_once(once, [] { openvdb::initialize(); });
 }
 
-// Most sample spheres accepted (24 bytes each, and each rasterised over
-// ~(2 (r + band))^3 voxels): beyond this the run time, not memory, is the
-// problem.
-constexpr double kMaxParticles = 1e8;
-
-// The particle list interface ParticlesToLevelSet reads (see its header).
-struct Particles {
-  using PosType = openvdb::Vec3R;  // read by the point partitioner
-  std::vector<openvdb::Vec3R> positions;
-  openvdb::Real radius = 0;
-  std::size_t size() const { return positions.size(); }
-  void getPos(std::size_t n, openvdb::Vec3R& xyz) const { xyz = positions[n]; }
-  void getPosRad(std::size_t n, openvdb::Vec3R& xyz, openvdb::Real& rad) const {
-    xyz = positions[n];
-    rad = radius;
-  }
+struct Sums {
+  openvdb::FloatGrid::Ptr weight = openvdb::FloatGrid::create(0.f);
+  openvdb::Vec3SGrid::Ptr moment = openvdb::Vec3SGrid::create(openvdb::Vec3s(0.f));
 };
+
+// Zhu & Bridson's kernel k(s) = max(0, (1 - s^2)^3) at s^2.
+inline float kernel(float s2) {
+  const float t = 1.f - s2;
+  return t > 0.f ? t * t * t : 0.f;
+}
+
+void splat(const std::vector<Vec3f>& particles, std::size_t begin, std::size_t end, double dx,
+           double kernel_radius, Sums& out) {
+  auto w_acc = out.weight->getAccessor();
+  auto m_acc = out.moment->getAccessor();
+  const float inv_dx = float(1.0 / dx), fdx = float(dx);
+  const float inv_r2 = float(1.0 / (kernel_radius * kernel_radius));
+  const int reach = int(std::ceil(kernel_radius / dx));
+  for (std::size_t i = begin; i < end; ++i) {
+    const Vec3f& p = particles[i];
+    const int cx = int(std::lround(p.x() * inv_dx)), cy = int(std::lround(p.y() * inv_dx)),
+              cz = int(std::lround(p.z() * inv_dx));
+    for (int x = cx - reach; x <= cx + reach; ++x)
+      for (int y = cy - reach; y <= cy + reach; ++y)
+        for (int z = cz - reach; z <= cz + reach; ++z) {
+          const Vec3f d = p - Vec3f(float(x) * fdx, float(y) * fdx, float(z) * fdx);
+          const float w = kernel(d.squaredNorm() * inv_r2);
+          if (w <= 0.f) continue;
+          const openvdb::Coord c(x, y, z);
+          w_acc.setValue(c, w_acc.getValue(c) + w);
+          m_acc.setValue(c, m_acc.getValue(c) + openvdb::Vec3s(w * d.x(), w * d.y(), w * d.z()));
+        }
+  }
+}
 
 }  // namespace
 
-void SdfOptions::validate(const std::string& path) const { validate_fields(*this, path); }
+void SdfOptions::validate(const std::string& path) const {
+  validate_fields(*this, path);
+  if (!(particle_radius_voxels < kernel_radius_spacings * sample_spacing_voxels))
+    throw InvalidArgument(path + ".particle_radius_voxels",
+                          "must be below the kernel radius (" +
+                              detail::format_number(kernel_radius_spacings * sample_spacing_voxels) +
+                              " voxels), got " + detail::format_number(particle_radius_voxels),
+                          InvalidArgument::kSentence);
+}
 
 TriMesh sdf_baseline(const Strands& strands, const SdfOptions& options) {
   options.validate();
-  const double radius_voxels = options.sample_radius_voxels + options.closing_voxels;
-  // Narrow band of the rasterisation, voxels: deep enough to hold the
-  // eroded surface at -c with the sweeping stencil around it.
-  const double half_width = std::max(3.0, options.closing_voxels + 2.0);
-  const double dx = detail::checked_voxel_size(
-      strands, options.voxel_size,
-      radius_voxels + half_width + 1.0, "sdf baseline");
-
-  // Sample count first, so that an absurd spacing fails before allocating.
-  const double spacing = options.sample_spacing_voxels * dx;
-  double count = 0;
-  for (std::size_t s = 0; s < strands.num_strands(); ++s) {
-    const auto pts = strands.strand(s);
-    count += 1;
-    for (std::size_t i = 1; i < pts.size(); ++i)
-      count += std::ceil(double((pts[i] - pts[i - 1]).norm()) / spacing);
-  }
-  if (!(count <= kMaxParticles))
-    throw InvalidData("sdf baseline: " + std::to_string(count) +
-                      " sample spheres (at most 1e8); raise sample_spacing_voxels or voxel_size");
+  const double kernel_voxels = options.kernel_radius_spacings * options.sample_spacing_voxels;
+  const double dx = detail::checked_voxel_size(strands, options.voxel_size, options.diagonal_divisions,
+                                               kernel_voxels + 2.0, "sdf baseline");
+  const double kernel_radius = kernel_voxels * dx;
+  const std::vector<Vec3f> particles =
+      detail::strand_samples(strands, options.sample_spacing_voxels * dx, "sdf baseline");
   init_openvdb();
 
-  Particles particles;
-  particles.radius = radius_voxels * dx;
-  particles.positions.reserve(std::size_t(count));
-  for (std::size_t s = 0; s < strands.num_strands(); ++s) {
-    const auto pts = strands.strand(s);
-    auto at = [](const Vec3f& p) { return openvdb::Vec3R(p.x(), p.y(), p.z()); };
-    particles.positions.push_back(at(pts[0]));
-    for (std::size_t i = 1; i < pts.size(); ++i) {
-      const openvdb::Vec3R a = at(pts[i - 1]), b = at(pts[i]);
-      const double n = std::ceil((b - a).length() / spacing);
-      for (double k = 1; k <= n; ++k) particles.positions.push_back(a + (b - a) * (k / n));
+  // Per-thread sums over contiguous runs of particles (neighbours along a
+  // strand share voxels, so each thread's grid stays compact), then added.
+  const std::size_t chunks =
+      std::max<std::size_t>(1, std::min<std::size_t>(std::thread::hardware_concurrency(),
+                                                     particles.size() / 4096 + 1));
+  std::vector<Sums> partial(chunks);
+  parallel_for(0, chunks, [&](std::size_t c) {
+    splat(particles, particles.size() * c / chunks, particles.size() * (c + 1) / chunks, dx,
+          kernel_radius, partial[c]);
+  }, 1);
+  for (std::size_t c = 1; c < chunks; ++c) {
+    openvdb::tools::compSum(*partial[0].weight, *partial[c].weight);
+    openvdb::tools::compSum(*partial[0].moment, *partial[c].moment);
+  }
+
+  // phi = |x - x_bar| - r over the voxels any kernel reaches; outside
+  // (the background) elsewhere.
+  using openvdb::FloatGrid;
+  const float r = float(options.particle_radius_voxels * dx);
+  FloatGrid::Ptr phi = FloatGrid::create(float(kernel_radius));
+  phi->setTransform(openvdb::math::Transform::createLinearTransform(dx));
+  {
+    auto phi_acc = phi->getAccessor();
+    auto m_acc = partial[0].moment->getConstAccessor();
+    for (auto it = partial[0].weight->cbeginValueOn(); it; ++it) {
+      const float w = *it;
+      if (!(w > 0.f)) continue;
+      const openvdb::Vec3s offset = m_acc.getValue(it.getCoord()) / w;  // x_bar - x
+      phi_acc.setValue(it.getCoord(), offset.length() - r);
     }
   }
-
-  using openvdb::FloatGrid;
-  FloatGrid::Ptr grid = openvdb::createLevelSet<FloatGrid>(dx, half_width);
-  {
-    openvdb::tools::ParticlesToLevelSet<FloatGrid> raster(*grid);
-    raster.rasterizeSpheres(particles);
-    raster.finalize(/*prune=*/true);
-  }
-  particles.positions = {};
-  double iso = 0.0;
-  if (options.closing_voxels > 0.0) {
-    grid = openvdb::tools::sdfToSdf(*grid, 0.f, 1);
-    iso = -options.closing_voxels * dx;  // negative inside: erosion by c
-  }
-
-  return detail::vdb_iso_surface(*grid, iso, strands.unit, "sdf baseline");
+  return detail::vdb_iso_surface(*phi, 0.0, strands.unit, "sdf baseline");
 }
 
 }  // namespace hairfab

@@ -1,7 +1,23 @@
-// Baseline `sdf` (Chen et al. Fig. 9c, their reference [30]): a signed
-// distance field from volumetric point samples around the strands (points
-// along every strand, rasterised as spheres into a narrow-band level set:
-// OpenVDB ParticlesToLevelSet), then the zero iso-surface.
+// Baseline `sdf` (Chen et al. Fig. 9c, their reference [30]: Zhu & Bridson,
+// "Animating sand as a fluid", SIGGRAPH 2005, section 4.2): the surface of
+// particles sampled along the strands, from weighted averages of the
+// particles' positions and radii,
+//
+//   phi(x) = |x - x_bar| - r_bar,  x_bar = sum_i w_i x_i / sum_i w_i,
+//   r_bar = sum_i w_i r_i / sum_i w_i,  w_i = k(|x - x_i| / R),
+//   k(s) = max(0, (1 - s^2)^3),
+//
+// on a sparse grid of the voxels within R of a particle (elsewhere
+// outside), meshed at phi = 0 (OpenVDB volume-to-mesh). A lone strand
+// becomes a tube of radius r; strands closer than ~2 R fuse, since x_bar
+// then lies between them. Zhu & Bridson take R about twice the particle
+// spacing; the particles here are every sample_spacing_voxels along each
+// strand with radius particle_radius_voxels (the spacing: a tube as thick
+// as the grid resolves).
+//
+// Resolution: not given by Chen et al.; as the voxel baseline, the voxel is
+// the bounding-box diagonal / diagonal_divisions, 200 ("strong", default)
+// or 100 ("paper-like").
 #pragma once
 
 #include <string>
@@ -13,32 +29,39 @@
 namespace hairfab {
 
 struct SdfOptions {
-  // Voxel edge in strand units; 0 = auto (bounding-box diagonal / 200).
+  // Voxel edge in strand units; 0 = auto (bounding-box diagonal /
+  // diagonal_divisions).
   double voxel_size = 0.0;
-  // Radius of the sample spheres in voxels; >= 1.5 (OpenVDB needs
-  // particles wider than a voxel).
-  double sample_radius_voxels = 2.0;
-  // Sample spacing along strands in voxels.
+  double diagonal_divisions = 200.0;  // strong; 100 = paper-like
+  // Particle spacing along strands, in voxels.
   double sample_spacing_voxels = 1.0;
-  // Morphological closing of the level set (dilate then erode) by this many
-  // voxels, to fuse neighbouring strands into one surface.
-  double closing_voxels = 2.0;
+  // Kernel radius R in particle spacings (Zhu & Bridson: about 2).
+  double kernel_radius_spacings = 2.0;
+  // Particle radius r in voxels.
+  double particle_radius_voxels = 1.0;
 
   template <class Self, class V>
   static void fields(Self& s, V& v) {
-    v("voxel_size", s.voxel_size, {.min = 0, .help = "voxel edge in strand units (0 = bounding-box diagonal / 200)"});
-    v("sample_radius_voxels", s.sample_radius_voxels,
-      {.min = 1.5, .max = 100, .help = "radius of the sample spheres in voxels (OpenVDB: > 1 voxel)",
-       .ref = "Chen et al. Fig. 9c"});
+    v("voxel_size", s.voxel_size,
+      {.min = 0, .help = "voxel edge in strand units (0 = bounding-box diagonal / diagonal_divisions)"});
+    v("diagonal_divisions", s.diagonal_divisions,
+      {.min = 10, .max = 2000, .help = "auto voxel = bounding-box diagonal / this (200 strong, 100 paper-like)",
+       .ref = "not in the papers"});
     v("sample_spacing_voxels", s.sample_spacing_voxels,
-      {.min = 0, .min_exclusive = true, .help = "sample spacing along strands in voxels"});
-    v("closing_voxels", s.closing_voxels,
-      {.min = 0, .max = 100, .help = "morphological closing (dilate, erode) in voxels"});
+      {.min = 0.25, .max = 100, .help = "particle spacing along strands in voxels"});
+    v("kernel_radius_spacings", s.kernel_radius_spacings,
+      {.min = 1, .max = 10, .help = "kernel radius R in particle spacings",
+       .ref = "Zhu & Bridson 2005 sec. 4.2: about 2"});
+    v("particle_radius_voxels", s.particle_radius_voxels,
+      {.min = 0.5, .max = 100, .help = "particle radius r in voxels (a lone strand's tube radius)"});
   }
+  // The fields, and r < R (else phi < 0 at the kernel's edge: no surface).
   void validate(const std::string& path = "sdf") const;
 };
 
 // Closed iso-surface, outward oriented, in the strands' frame and unit.
+// Throws InvalidArgument / InvalidData (empty strands, NaN, grid > 2^30
+// voxels).
 TriMesh sdf_baseline(const Strands& strands, const SdfOptions& options = {});
 
 }  // namespace hairfab

@@ -23,6 +23,18 @@ const Strands& small_hairstyle() {
   return s;
 }
 
+// Straight strands along y, `gap` mm apart along x (mm, 1 mm voxels).
+Strands parallel_strands(int count, float gap) {
+  Strands s;
+  s.unit = LengthUnit::kMillimeter;
+  for (int i = 0; i < count; ++i) {
+    std::vector<Vec3f> pts;
+    for (int k = 0; k <= 40; ++k) pts.emplace_back(gap * float(i), float(k), 0.f);
+    s.add_strand(pts);
+  }
+  return s;
+}
+
 TEST(SdfBaselineTest, OutputIsClosedManifoldAndEnclosesEveryStrand) {
   const Strands& s = small_hairstyle();
   SdfOptions o;
@@ -30,36 +42,41 @@ TEST(SdfBaselineTest, OutputIsClosedManifoldAndEnclosesEveryStrand) {
   const TriMesh m = sdf_baseline(s, o);
   EXPECT_EQ(m.unit, s.unit);
   EXPECT_TRUE(testing::closed_oriented_2_manifold(m));
-  // Spheres of radius 2 voxels on every strand, closed (dilate + erode by
-  // the same amount): every strand point stays inside, about the radius
-  // deep (up to the voxel discretisation).
+  // The weighted mean of a strand point's neighbours lies on the strand
+  // (or, at a tip, within 0.28 R of it), closer than r: every strand point
+  // is inside.
   const MeshDistance dist(m, {.require_closed = true});
-  float shallowest = -std::numeric_limits<float>::max();
-  for (const Vec3f& p : s.points) shallowest = std::max(shallowest, dist.signed_distance(p));
-  EXPECT_LT(shallowest, -0.5f * float(o.sample_radius_voxels * o.voxel_size));
+  std::size_t outside = 0;
+  for (const Vec3f& p : s.points) outside += dist.signed_distance(p) >= 0.f ? 1 : 0;
+  EXPECT_EQ(outside, 0u);
 }
 
-TEST(SdfBaselineTest, ClosingFusesNeighbouringStrands) {
-  // Two parallel strands 5 voxels apart: spheres of radius 2 leave a gap of
-  // 1 voxel, which a closing by 2 voxels bridges.
-  Strands s;
-  s.unit = LengthUnit::kMillimeter;
-  std::vector<Vec3f> a, b;
-  for (int k = 0; k <= 20; ++k) {
-    a.emplace_back(0.f, float(k), 0.f);
-    b.emplace_back(5.f, float(k), 0.f);
-  }
-  s.add_strand(a);
-  s.add_strand(b);
+TEST(SdfBaselineTest, LoneStrandIsATubeOfTheParticleRadius) {
+  // phi = |x - x_bar| - r with x_bar on the axis (symmetric neighbours):
+  // away from the ends, the surface is at r from the strand.
   SdfOptions o;
   o.voxel_size = 1.0;
-  o.closing_voxels = 0.0;
-  const TriMesh open = sdf_baseline(s, o);
-  o.closing_voxels = 2.0;
-  const TriMesh closed = sdf_baseline(s, o);
-  EXPECT_EQ(check_printability(open).shells, 2u);
-  EXPECT_EQ(check_printability(closed).shells, 1u);
-  EXPECT_GT(closed.signed_volume(), open.signed_volume());
+  o.kernel_radius_spacings = 4.0;
+  o.particle_radius_voxels = 2.0;
+  const TriMesh m = sdf_baseline(parallel_strands(1, 0.f), o);
+  double sum = 0;
+  std::size_t n = 0;
+  for (const Vec3f& p : m.positions)
+    if (p.y() > 10.f && p.y() < 30.f) sum += std::hypot(p.x(), p.z()), ++n;
+  ASSERT_GT(n, 20u);
+  EXPECT_NEAR(sum / double(n), 2.0, 0.15);
+}
+
+TEST(SdfBaselineTest, StrandsCloserThanTheKernelFuse) {
+  // R = 2 voxels, r = 1: strands 2.5 voxels apart share kernel support, so
+  // x_bar lies between them and the gap fills (on the voxels between them
+  // phi < 0); 6 apart (> 2 R) they stay two tubes.
+  SdfOptions o;
+  o.voxel_size = 1.0;
+  const TriMesh near = sdf_baseline(parallel_strands(2, 2.5f), o);
+  const TriMesh far = sdf_baseline(parallel_strands(2, 6.f), o);
+  EXPECT_EQ(check_printability(near).shells, 1u);
+  EXPECT_EQ(check_printability(far).shells, 2u);
 }
 
 TEST(SdfBaselineTest, VoxelSizeSetsTheResolution) {
@@ -83,13 +100,16 @@ TEST(SdfBaselineTest, BadOptionsAreInvalidArgument) {
   o.voxel_size = -0.1;
   EXPECT_THROW(run(o), InvalidArgument);
   o = {};
-  o.sample_radius_voxels = 1.0;  // OpenVDB drops spheres below 1.5 voxels
+  o.particle_radius_voxels = 2.0;  // = R: phi < 0 up to the kernel's edge
   EXPECT_THROW(run(o), InvalidArgument);
   o = {};
   o.sample_spacing_voxels = 0.0;
   EXPECT_THROW(run(o), InvalidArgument);
   o = {};
-  o.closing_voxels = std::nan("");
+  o.kernel_radius_spacings = std::nan("");
+  EXPECT_THROW(run(o), InvalidArgument);
+  o = {};
+  o.diagonal_divisions = 5;
   EXPECT_THROW(run(o), InvalidArgument);
 }
 

@@ -1,6 +1,13 @@
-// Baseline `voxel` (Chen et al. Fig. 9b, after Zhang et al. 2017): strand
-// occupancy on a sparse grid, blurred with an almost-Gaussian filter, then
-// the iso-surface by OpenVDB's volume-to-mesh.
+// Baseline `voxel` (Chen et al. Fig. 9b, after Zhang et al. 2017): the
+// signed distance field of tubes around the strands on a sparse grid,
+// blurred with an almost-Gaussian filter, then the iso-surface by OpenVDB's
+// volume-to-mesh.
+//
+// The tubes are spheres every voxel along each strand, rasterised as a
+// narrow-band level set (OpenVDB ParticlesToLevelSet, a CSG union: outside
+// it is the exact distance to the union). The band is then widened by fast
+// sweeping (dilateSdf, Zhao 2005) to the blur's reach, so that every value
+// the blur reads near the surface is a distance, not the band's clamp.
 //
 // The Gaussian is approximated by successive box (mean) filters: n passes of
 // a box of odd width m have variance n (m^2 - 1) / 12 (Wells, "Efficient
@@ -13,8 +20,9 @@
 #include "hairfab/printable/vdb_iso_surface.h"
 
 #include <openvdb/openvdb.h>
+#include <openvdb/tools/FastSweeping.h>
 #include <openvdb/tools/Filter.h>
-#include <openvdb/tools/Morphology.h>
+#include <openvdb/tools/ParticlesToLevelSet.h>
 #include <openvdb/tools/VolumeToMesh.h>
 
 #include <Eigen/Core>
@@ -65,12 +73,55 @@ std::vector<int> box_half_widths(double sigma) {
   return widths;
 }
 
+// Most sample spheres accepted (24 bytes each, and each rasterised over
+// ~(2 (r + band))^3 voxels): beyond this the run time, not memory, is the
+// problem.
+constexpr double kMaxParticles = 1e8;
+
+// The particle list interface ParticlesToLevelSet reads (see its header).
+struct Particles {
+  using PosType = openvdb::Vec3R;  // read by the point partitioner
+  std::vector<openvdb::Vec3R> positions;
+  openvdb::Real radius = 0;
+  std::size_t size() const { return positions.size(); }
+  void getPos(std::size_t n, openvdb::Vec3R& xyz) const { xyz = positions[n]; }
+  void getPosRad(std::size_t n, openvdb::Vec3R& xyz, openvdb::Real& rad) const {
+    xyz = positions[n];
+    rad = radius;
+  }
+};
+
 }  // namespace
 
 namespace detail {
 
-double checked_voxel_size(const Strands& strands, double voxel_size, double pad_voxels,
-                          const char* what) {
+std::vector<Vec3f> strand_samples(const Strands& strands, double spacing, const char* what) {
+  double count = 0;  // first, so that an absurd spacing fails before allocating
+  for (std::size_t s = 0; s < strands.num_strands(); ++s) {
+    const auto pts = strands.strand(s);
+    count += 1;
+    for (std::size_t i = 1; i < pts.size(); ++i)
+      count += std::ceil(double((pts[i] - pts[i - 1]).norm()) / spacing);
+  }
+  if (!(count <= kMaxParticles))
+    throw InvalidData(std::string(what) + ": " + std::to_string(count) +
+                      " strand samples (at most 1e8); raise the voxel size");
+  std::vector<Vec3f> out;
+  out.reserve(std::size_t(count));
+  for (std::size_t s = 0; s < strands.num_strands(); ++s) {
+    const auto pts = strands.strand(s);
+    out.push_back(pts[0]);
+    for (std::size_t i = 1; i < pts.size(); ++i) {
+      const Vec3f a = pts[i - 1], b = pts[i];
+      const double n = std::ceil(double((b - a).norm()) / spacing);
+      for (double k = 1; k <= n; ++k) out.push_back(a + (b - a) * float(k / n));
+    }
+  }
+  return out;
+}
+
+double checked_voxel_size(const Strands& strands, double voxel_size, double divisions,
+                          double pad_voxels, const char* what) {
   if (strands.empty()) throw InvalidData(std::string(what) + ": no strands");
   strands.validate();  // NaN / Inf points, empty strands, broken offsets
   if (strands.num_points() == 0) throw InvalidData(std::string(what) + ": strands have no points");
@@ -85,7 +136,7 @@ double checked_voxel_size(const Strands& strands, double voxel_size, double pad_
     if (!(diag > 0.0))
       throw InvalidData(std::string(what) +
                         ": the strands' bounding box is a point; give voxel_size explicitly");
-    dx = diag / 200.0;
+    dx = diag / divisions;
   }
   double voxels = 1.0;
   for (int a = 0; a < 3; ++a) voxels *= (hi[a] - lo[a]) / dx + 2.0 * pad_voxels + 1.0;
@@ -147,63 +198,44 @@ TriMesh vdb_iso_surface(const openvdb::FloatGrid& grid, double iso, LengthUnit u
 
 }  // namespace detail
 
-void VoxelOptions::validate(const std::string& path) const {
-  validate_fields(*this, path);
-  // A range cannot say "< 1": at iso 1 nothing but fully covered voxels is inside.
-  if (iso >= 1.0)
-    throw InvalidArgument(path + ".iso", "must be < 1, got " + detail::format_number(iso),
-                          InvalidArgument::kSentence);
-}
+void VoxelOptions::validate(const std::string& path) const { validate_fields(*this, path); }
 
 TriMesh voxel_baseline(const Strands& strands, const VoxelOptions& options) {
   options.validate();
   const std::vector<int> widths = box_half_widths(options.blur_sigma_voxels);
-  int support = 0;  // voxels the blur reaches beyond the occupied ones
+  int support = 0;  // voxels the blur reaches
   for (int w : widths) support += w;
-  const int pad = support + 2;
-  const double dx = detail::checked_voxel_size(strands, options.voxel_size, pad, "voxel baseline");
+  // Band: the blur's reach beyond the (shifted) surface, and a voxel more
+  // for the iso-crossing.
+  const int band = support + 2 + int(std::ceil(std::abs(options.level_voxels)));
+  const double dx = detail::checked_voxel_size(strands, options.voxel_size, options.diagonal_divisions,
+                                               options.strand_radius_voxels + band + 1, "voxel baseline");
   init_openvdb();
 
-  // 1. Occupancy: every voxel a strand passes through is 1. Segments are
-  // sampled at most half a voxel apart, so no voxel a segment crosses
-  // through its interior is missed (a corner grazed by less than that may
-  // be).
+  // 1. Signed distance of the tubes: spheres every voxel along the strands.
   using openvdb::FloatGrid;
-  FloatGrid::Ptr grid = FloatGrid::create(0.f);
-  grid->setTransform(openvdb::math::Transform::createLinearTransform(dx));
-  grid->setGridClass(openvdb::GRID_FOG_VOLUME);
+  constexpr int kRasterBand = 3;  // voxels; widened below
+  FloatGrid::Ptr grid = openvdb::createLevelSet<FloatGrid>(dx, kRasterBand);
   {
-    auto acc = grid->getAccessor();
-    const double inv = 1.0 / dx;
-    auto mark = [&](const Eigen::Vector3d& x) {
-      acc.setValueOn(openvdb::Coord(int(std::lround(x.x() * inv)), int(std::lround(x.y() * inv)),
-                                    int(std::lround(x.z() * inv))),
-                     1.f);
-    };
-    for (std::size_t s = 0; s < strands.num_strands(); ++s) {
-      const auto pts = strands.strand(s);
-      mark(pts[0].cast<double>());
-      for (std::size_t i = 1; i < pts.size(); ++i) {
-        const Eigen::Vector3d a = pts[i - 1].cast<double>(), b = pts[i].cast<double>();
-        const double n = std::ceil((b - a).norm() / (0.5 * dx));
-        for (double k = 1; k <= n; ++k) mark(a + (b - a) * (k / n));
-      }
-    }
+    Particles particles;
+    particles.radius = options.strand_radius_voxels * dx;
+    for (const Vec3f& p : detail::strand_samples(strands, dx, "voxel baseline"))
+      particles.positions.emplace_back(p.x(), p.y(), p.z());
+    openvdb::tools::ParticlesToLevelSet<FloatGrid> raster(*grid);
+    raster.rasterizeSpheres(particles);
+    raster.finalize(/*prune=*/true);
   }
+  if (band > kRasterBand)
+    grid = openvdb::tools::dilateSdf(*grid, band - kRasterBand, openvdb::tools::NN_FACE_EDGE_VERTEX);
 
-  // 2. Blur. The filter only updates active voxels, so the active region
-  // is first grown by the filter's reach (cubic neighbourhood, as the box
-  // filters), plus one voxel so that the iso-crossing lies inside it.
-  if (!widths.empty()) {
-    openvdb::tools::dilateActiveValues(grid->tree(), support + 1,
-                                       openvdb::tools::NN_FACE_EDGE_VERTEX,
-                                       openvdb::tools::IGNORE_TILES);
+  // 2. Blur (the filter updates the band's voxels, reading its neighbours).
+  {
     openvdb::tools::Filter<FloatGrid> filter(*grid);
     for (int w : widths) filter.mean(w, 1);
   }
 
   // 3. Iso-surface (adaptivity 0: uniform, watertight).
-  return detail::vdb_iso_surface(*grid, options.iso, strands.unit, "voxel baseline");
+  return detail::vdb_iso_surface(*grid, options.level_voxels * dx, strands.unit, "voxel baseline");
 }
 
 }  // namespace hairfab

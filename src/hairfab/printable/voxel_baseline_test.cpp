@@ -36,7 +36,6 @@ TEST(VoxelBaselineTest, OutputIsClosedManifoldAndEnclosesTheHair) {
   const Strands& s = dense_hairstyle();
   VoxelOptions o;
   o.voxel_size = 0.25;  // cm: 2.5 mm voxels on a ~20 cm hairstyle
-  o.iso = 0.1;
   const TriMesh m = voxel_baseline(s, o);
   EXPECT_EQ(m.unit, s.unit);
   EXPECT_TRUE(testing::closed_oriented_2_manifold(m));
@@ -48,7 +47,6 @@ TEST(VoxelBaselineTest, VoxelSizeSetsTheResolution) {
   const Strands& s = dense_hairstyle();
   VoxelOptions coarse;
   coarse.voxel_size = 0.4;
-  coarse.iso = 0.1;
   VoxelOptions fine = coarse;
   fine.voxel_size = 0.2;
   const TriMesh a = voxel_baseline(s, coarse);
@@ -61,16 +59,46 @@ TEST(VoxelBaselineTest, VoxelSizeSetsTheResolution) {
       ASSERT_LE((b.positions[f[k]] - b.positions[f[(k + 1) % 3]]).norm(), 0.2f * 1.75f);
 }
 
-TEST(VoxelBaselineTest, LowerIsoGivesALargerVolume) {
+TEST(VoxelBaselineTest, HigherLevelGivesALargerVolume) {
   const Strands& s = dense_hairstyle();
   VoxelOptions o;
   o.voxel_size = 0.4;
-  o.iso = 0.3;
   const double tight = voxel_baseline(s, o).signed_volume();
-  o.iso = 0.05;
+  o.level_voxels = 1.0;
   const double loose = voxel_baseline(s, o).signed_volume();
   EXPECT_GT(loose, tight);
   EXPECT_GT(tight, 0.0);
+}
+
+TEST(VoxelBaselineTest, BlurredDistanceKeepsAThickTubeAndErodesAThinOne) {
+  // A lone straight strand (mm, 1 mm voxels). Unblurred (sigma -> small),
+  // the surface is the tube of strand_radius_voxels; the blur raises the
+  // distance field over it (the mean of |x| - r over a Gaussian), so a
+  // thin tube vanishes and a thick one shrinks.
+  Strands s;
+  s.unit = LengthUnit::kMillimeter;
+  std::vector<Vec3f> pts;
+  for (int k = 0; k <= 40; ++k) pts.emplace_back(0.f, float(k), 0.f);
+  s.add_strand(pts);
+  VoxelOptions o;
+  o.voxel_size = 1.0;
+  o.strand_radius_voxels = 4.0;
+  o.blur_sigma_voxels = 0.3;
+  auto mean_radius = [](const TriMesh& m) {
+    double sum = 0;
+    std::size_t n = 0;
+    for (const Vec3f& p : m.positions)
+      if (p.y() > 12.f && p.y() < 28.f) sum += std::hypot(p.x(), p.z()), ++n;
+    return n ? sum / double(n) : 0.0;
+  };
+  EXPECT_NEAR(mean_radius(voxel_baseline(s, o)), 4.0, 0.2);
+  o.blur_sigma_voxels = 2.0;
+  const double blurred = mean_radius(voxel_baseline(s, o));
+  EXPECT_LT(blurred, 3.8);
+  EXPECT_GT(blurred, 1.0);
+  o.strand_radius_voxels = 1.5;
+  o.blur_sigma_voxels = 4.0;
+  EXPECT_THROW(voxel_baseline(s, o), InvalidData);  // nothing left: a clear error
 }
 
 TEST(VoxelBaselineTest, BadOptionsAreInvalidArgument) {
@@ -86,9 +114,13 @@ TEST(VoxelBaselineTest, BadOptionsAreInvalidArgument) {
   o.blur_sigma_voxels = 0;
   EXPECT_THROW(run(o), InvalidArgument);
   o = {};
-  o.iso = 1.0;
+  o.strand_radius_voxels = 1.0;  // OpenVDB drops spheres below 1.5 voxels
   EXPECT_THROW(run(o), InvalidArgument);
-  o.iso = 0.0;
+  o = {};
+  o.level_voxels = std::nan("");
+  EXPECT_THROW(run(o), InvalidArgument);
+  o = {};
+  o.diagonal_divisions = 1e6;
   EXPECT_THROW(run(o), InvalidArgument);
 }
 
@@ -101,12 +133,7 @@ TEST(VoxelBaselineTest, AbsurdGridsAndBadStrandsAreInvalidData) {
   Strands nan = s;
   nan.points[3].x() = std::numeric_limits<float>::infinity();
   EXPECT_THROW(voxel_baseline(nan), InvalidData);
-  // One isolated strand blurs below the iso-value: a clear error, not an
-  // empty mesh.
-  const Strands one = testing::make_helix_strands(1, 16);
-  o.voxel_size = 0.01;
-  o.iso = 0.9;
-  EXPECT_THROW(voxel_baseline(one, o), InvalidData);
+
 }
 
 }  // namespace
