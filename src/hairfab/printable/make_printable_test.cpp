@@ -28,6 +28,11 @@ PrintableOptions fast_options(PrintableMethod method) {
   PrintableOptions o;
   o.method = method;
   o.remeshing.target_faces = 20'000;
+  // The paper-like resolution: at the strong one (diagonal / 200) this
+  // sparse 600-strand hairstyle becomes thin tubes that remeshing to 20k
+  // faces folds, and both remeshing attempts fail (~70 s, then the
+  // unremeshed surface).
+  o.sdf.diagonal_divisions = 100;
   return o;
 }
 

@@ -195,6 +195,9 @@ CheckedMesh repair_remeshed(CheckedMesh remeshed, int attempt, const PrintableOp
                                                  {"pairs", count(c.self_intersecting_pairs)}});
         return {std::move(*fixed), std::move(fc)};
       }
+      // Sound but too thin: the full repair cannot thicken it (on sparse
+      // hair it cost 10-40 s per attempt for nothing); a finer attempt may.
+      if (!has_remesh_defects(fc)) return {std::move(*fixed), std::move(fc)};
     }
   }
   r.run.add_event("remesh.repaired", {{"attempt", std::int64_t{attempt}}, {"problems", join_problems(c)}});
