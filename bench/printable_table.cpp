@@ -1,24 +1,37 @@
 // The comparison table of docs/printable.md: every method of hairfab
-// printable on the real hair files of ../shared/data/hair and on 20
-// procedural hairstyles (straight, wavy, curly, short, long; 4 seeds and
-// sizes each). Per run: success (the output passes check_printability),
-// Chen et al.'s fidelity (mean/std strand-point-to-surface distance, in mm
-// at print size so that inputs of different units compare), faces, seconds
-// per stage. Prints Markdown; `--json FILE` also writes the raw rows.
+// printable, and each baseline at two resolutions, on every hair file of
+// ../shared/data/hair (on the head it was grown on, where the data has one)
+// and on procedural hairstyles on the parametric head (five styles at 2k,
+// 5k and 10k strands, a sparse 300-strand one and a 50k-strand fur).
 //
-//   build/bench/printable_table [--quick] [--json rows.json] > table.md
+// Every method gets the same input, all strands; Chen et al.'s metric is
+// reported on all strands and on the strands its eq. 1 filter keeps (the
+// paper's own evaluation set). Per run: printable (check_printability,
+// one shell), shells, faces, mean/std of the strand-point-to-surface
+// distance (mm at print size), coverage (strand points inside or within
+// the 0.8 mm wall), the reverse mean (surface to strands: invented hair),
+// direction agreement, seconds and stages. A summary line per method counts
+// the inputs it wins: printable, one shell, faces within 10 % of the target,
+// std and mean no worse than both strong baselines, coverage >= 99 %,
+// reverse mean no worse than both strong baselines, direction >= 0.9.
+// Prints Markdown; `--json FILE` also writes the raw rows.
+//
+//   build/bench/printable_table [--quick] [--only NAME[,NAME]] [--json rows.json] > table.md
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
 #include <string>
 #include <vector>
 
-#include "hairfab/spatial/parametric_head.h"
+#include "hairfab/io/mesh_io.h"
 #include "hairfab/io/strand_io.h"
 #include "hairfab/printable/make_printable.h"
+#include "hairfab/spatial/parametric_head.h"
 #include "hairfab/strands/hairstyle_generator.h"
 #include "hairfab/util/log.h"
 
@@ -29,119 +42,218 @@ using namespace hairfab;
 struct Input {
   std::string name;
   Strands strands;
+  std::optional<TriMesh> head;
+  std::string head_name;
 };
 
 std::vector<Input> inputs(bool quick) {
   std::vector<Input> in;
   const std::filesystem::path dir = std::filesystem::path(HAIRFAB_SHARED_DATA);
-  for (const char* f : {"harolongo.data", "sintel.tfx", "ratboy_mohawk.tfx", "testhair1.tfx"})
-    if (std::filesystem::exists(dir / f)) in.push_back({f, io::read_strands(dir / f)});
+  // Each shared hairstyle once (Bangs_100 comes in five formats), with the
+  // head it was grown on: the roots lie on it (median root-vertex distance
+  // under 2 % of the hairstyle's size). ratboy_mohawk and testhair1 have
+  // none in the data.
+  const std::pair<const char*, const char*> files[] = {{"harolongo.data", "wig_head.obj"},
+                                                       {"sintel.tfx", "sintel_head.obj"},
+                                                       {"ratboy_mohawk.tfx", nullptr},
+                                                       {"testhair1.tfx", nullptr},
+                                                       {"Bangs_100.data", "Bangs_head.ply"}};
+  for (const auto& [hair, head] : files) {
+    if (!std::filesystem::exists(dir / hair)) continue;
+    Input i{hair, io::read_strands(dir / hair), std::nullopt, "-"};
+    if (head && std::filesystem::exists(dir / head)) i.head = io::read_mesh(dir / head), i.head_name = head;
+    in.push_back(std::move(i));
+  }
   const ParametricHead head;
+  const TriMesh head_mesh = head.mesh(64);
   const std::pair<HairStyle, const char*> styles[] = {{HairStyle::kStraight, "straight"},
                                                       {HairStyle::kWavy, "wavy"},
                                                       {HairStyle::kCurly, "curly"},
                                                       {HairStyle::kShort, "short"},
                                                       {HairStyle::kLong, "long"}};
   const std::size_t counts[] = {2'000, 5'000, 10'000, 10'000};
+  auto generated = [&](HairStyle style, const char* name, std::size_t count, std::uint64_t seed) {
+    HairstyleOptions o;
+    o.style = style;
+    o.count = count;
+    o.seed = seed;
+    in.push_back({std::string(name) + "-" + (count >= 1000 ? std::to_string(count / 1000) + "k" : std::to_string(count)) +
+                      "-s" + std::to_string(seed),
+                  generate_hairstyle(o, head), head_mesh, "parametric"});
+  };
   for (const auto& [style, name] : styles)
-    for (int k = 0; k < (quick ? 1 : 4); ++k) {
-      HairstyleOptions o;
-      o.style = style;
-      o.count = counts[k];
-      o.seed = 100 + k;
-      in.push_back({std::string(name) + "-" + std::to_string(o.count / 1000) + "k-s" +
-                        std::to_string(o.seed),
-                    generate_hairstyle(o, head)});
-    }
+    for (int k = 0; k < (quick ? 1 : 4); ++k) generated(style, name, counts[quick ? 2 : k], 100 + k);
+  if (!quick) {
+    generated(HairStyle::kWavy, "wavy", 300, 200);       // a sparse capture
+    generated(HairStyle::kShort, "short", 50'000, 300);  // dense fur
+  }
   return in;
 }
+
+// A configuration of the table: a method with its options.
+struct Config {
+  std::string name;
+  PrintableOptions options;
+  bool strong_baseline = false, paper_baseline = false;
+};
+
+std::vector<Config> configs() {
+  std::vector<Config> c;
+  PrintableOptions o;
+  o.method = PrintableMethod::kChen;
+  c.push_back({"chen", o});
+  o.chen.scalp_offset.distance = ScalpDistance::kNormalised;
+  c.push_back({"chen-normalised", o});
+  o = {};
+  o.method = PrintableMethod::kWrap;
+  c.push_back({"wrap", o});
+  for (const double divisions : {100.0, 200.0}) {
+    const bool strong = divisions == 200.0;
+    const std::string suffix = strong ? "-strong" : "-paper";
+    o = {};
+    o.method = PrintableMethod::kVoxel;
+    o.voxel.diagonal_divisions = divisions;
+    c.push_back({"voxel" + suffix, o, strong, !strong});
+    o = {};
+    o.method = PrintableMethod::kSdf;
+    o.sdf.diagonal_divisions = divisions;
+    c.push_back({"sdf" + suffix, o, strong, !strong});
+  }
+  return c;
+}
+
+std::string fmt(double v, const char* f = "%.3f") {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+struct Row {
+  bool printable = false;
+  std::size_t shells = 0, faces = 0;
+  double mean = 0, std = 0, mean_filtered = 0, std_filtered = 0;  // mm
+  double covered = 0, reverse = 0, direction = -1, seconds = 0;
+};
 
 }  // namespace
 
 int main(int argc, char** argv) {
   bool quick = false;
-  std::string json_path;
+  std::string json_path, only;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--quick")) quick = true;
     else if (!std::strcmp(argv[i], "--json") && i + 1 < argc) json_path = argv[++i];
+    else if (!std::strcmp(argv[i], "--only") && i + 1 < argc) only = std::string(",") + argv[++i] + ",";
     else {
-      std::fprintf(stderr, "usage: printable_table [--quick] [--json FILE]\n");
+      std::fprintf(stderr, "usage: printable_table [--quick] [--only CONFIG[,CONFIG]] [--json FILE]\n");
       return 2;
     }
   }
-  set_log_level(LogLevel::kWarning);
-  const PrintableMethod methods[] = {PrintableMethod::kChen, PrintableMethod::kWrap,
-                                     PrintableMethod::kVoxel, PrintableMethod::kSdf};
+  set_log_level(LogLevel::kError);
+  std::vector<Config> all = configs(), run;
+  for (Config& c : all)
+    if (only.empty() || only.find("," + c.name + ",") != std::string::npos) run.push_back(std::move(c));
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();
-  std::map<std::string, int> ok, total;
+  std::map<std::string, int> ok, won, total, chen_reproduced;
   std::map<std::string, double> seconds;
-  int chen_std_best = 0, wrap_std_best = 0, compared = 0;
-  std::printf("| input | strands | method | printable | faces | mean mm | std mm | seconds | stages (s) |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|\n");
+  int compared = 0;
+  std::printf("| input | head | strands | method | printable | shells | faces | mean mm | std mm | "
+              "filtered mean mm | filtered std mm | covered %% | reverse mm | direction | seconds | stages (s) |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const Input& input : inputs(quick)) {
-    std::map<std::string, double> std_by_method;
-    for (PrintableMethod m : methods) {
-      const std::string method(method_name(m));
-      PrintableOptions options;
-      options.method = m;
+    const Strands filtered = chen_filter_strands(input.strands, ChenOptions{});
+    std::map<std::string, Row> by_config;
+    for (const Config& config : run) {
       PrintableReport r;
       nlohmann::ordered_json row;
       row["input"] = input.name;
+      row["head"] = input.head_name;
       row["strands"] = input.strands.num_strands();
-      row["method"] = method;
-      std::string stages, faces = "-", mean = "-", sd = "-", status;
+      row["filtered_strands"] = filtered.num_strands();
+      row["method"] = config.name;
+      Row out;
+      std::string stages, cells = "- | - | - | - | - | - | - | - | -";
       try {
-        const TriMesh mesh = make_printable(input.strands, nullptr, options, &r);
-        status = "yes";
-        ++ok[method];
-        faces = std::to_string(mesh.num_faces());
-        char buf[64];
-        std::snprintf(buf, sizeof buf, "%.3f", r.fidelity->mean_distance * r.mm_per_unit);
-        mean = buf;
-        std::snprintf(buf, sizeof buf, "%.3f", r.fidelity->std_distance * r.mm_per_unit);
-        sd = buf;
-        std_by_method[method] = r.fidelity->std_distance;
-        row["faces"] = mesh.num_faces();
-        row["mean_mm"] = r.fidelity->mean_distance * r.mm_per_unit;
-        row["std_mm"] = r.fidelity->std_distance * r.mm_per_unit;
-        row["hausdorff_mm"] = r.fidelity->hausdorff * r.mm_per_unit;
-        row["direction_agreement"] = r.fidelity->direction_agreement;
+        const TriMesh mesh =
+            make_printable(input.strands, input.head ? &*input.head : nullptr, config.options, &r);
+        const double mm = r.mm_per_unit;
+        FidelityOptions fo = config.options.fidelity;
+        fo.coverage_distance = config.options.min_wall_mm / mm;
+        const FidelityMetrics on_filtered = measure_fidelity(mesh, filtered, fo);
+        out.printable = r.check.shells == 1;
+        out.shells = r.check.shells;
+        out.faces = mesh.num_faces();
+        out.mean = r.fidelity->mean_distance * mm, out.std = r.fidelity->std_distance * mm;
+        out.mean_filtered = on_filtered.mean_distance * mm, out.std_filtered = on_filtered.std_distance * mm;
+        out.covered = r.fidelity->covered_fraction, out.reverse = r.fidelity->mean_reverse * mm;
+        out.direction = r.fidelity->direction_agreement;
+        cells = std::to_string(out.shells) + " | " + std::to_string(out.faces) + " | " + fmt(out.mean) + " | " +
+                fmt(out.std) + " | " + fmt(out.mean_filtered) + " | " + fmt(out.std_filtered) + " | " +
+                fmt(100 * out.covered, "%.2f") + " | " + fmt(out.reverse) + " | " + fmt(out.direction, "%.3f");
+        row["shells"] = out.shells;
+        row["faces"] = out.faces;
+        row["mean_mm"] = out.mean, row["std_mm"] = out.std;
+        row["filtered_mean_mm"] = out.mean_filtered, row["filtered_std_mm"] = out.std_filtered;
+        row["covered_fraction"] = out.covered, row["mean_reverse_mm"] = out.reverse;
+        row["direction_agreement"] = out.direction;
+        row["hausdorff_mm"] = r.fidelity->hausdorff * mm;
+        if (out.printable) ++ok[config.name];
       } catch (const Error& e) {
-        status = "**no**";
         row["error"] = e.what();
-        std::fprintf(stderr, "%s / %s: %s\n", input.name.c_str(), method.c_str(), e.what());
+        std::fprintf(stderr, "%s / %s: %s\n", input.name.c_str(), config.name.c_str(), e.what());
       }
-      ++total[method];
-      seconds[method] += r.total_seconds;
+      out.seconds = r.total_seconds;
+      by_config[config.name] = out;
+      ++total[config.name];
+      seconds[config.name] += r.total_seconds;
       for (const StageTime& stage : r.run.stages) {
-        char buf[64];
-        std::snprintf(buf, sizeof buf, "%s%s %.2f", stages.empty() ? "" : ", ", stage.name.c_str(), stage.seconds);
-        stages += buf;
+        stages += (stages.empty() ? "" : ", ") + stage.name + " " + fmt(stage.seconds, "%.2f");
         row["stage_seconds"][stage.name] = stage.seconds;
       }
-      row["printable"] = status == "yes";
+      row["printable"] = out.printable;
       row["seconds"] = r.total_seconds;
       rows.push_back(row);
-      std::printf("| %s | %zu | %s | %s | %s | %s | %s | %.2f | %s |\n", input.name.c_str(),
-                  input.strands.num_strands(), method.c_str(), status.c_str(), faces.c_str(),
-                  mean.c_str(), sd.c_str(), r.total_seconds, stages.c_str());
+      std::printf("| %s | %s | %zu | %s | %s | %s | %.2f | %s |\n", input.name.c_str(), input.head_name.c_str(),
+                  input.strands.num_strands(), config.name.c_str(), out.printable ? "yes" : "**no**",
+                  cells.c_str(), r.total_seconds, stages.c_str());
       std::fflush(stdout);
     }
-    if (std_by_method.count("voxel") && std_by_method.count("sdf")) {
-      ++compared;
-      const double base = std::min(std_by_method["voxel"], std_by_method["sdf"]);
-      if (std_by_method.count("chen") && std_by_method["chen"] <= base) ++chen_std_best;
-      if (std_by_method.count("wrap") && std_by_method["wrap"] <= base) ++wrap_std_best;
+    // Wins against the strong baselines; Chen's reproduction target
+    // against the paper-like ones (std no worse than both, Fig. 10).
+    std::vector<const Row*> strong, paper;
+    for (const Config& c : run) {
+      const Row& row = by_config[c.name];
+      if (c.strong_baseline) strong.push_back(row.printable ? &row : nullptr);
+      if (c.paper_baseline) paper.push_back(row.printable ? &row : nullptr);
+    }
+    auto no_worse = [](const Row& r, const std::vector<const Row*>& base, double Row::*field) {
+      for (const Row* b : base)
+        if (b && r.*field > b->*field) return false;
+      return true;
+    };
+    const double target_faces = double(PrintableOptions{}.remeshing.target_faces);
+    ++compared;
+    for (const Config& c : run) {
+      const Row& row = by_config[c.name];
+      if (!row.printable) continue;
+      const bool faces_ok = std::abs(double(row.faces) / target_faces - 1.0) <= 0.1;
+      if (faces_ok && no_worse(row, strong, &Row::std) && no_worse(row, strong, &Row::mean) &&
+          no_worse(row, strong, &Row::reverse) && row.covered >= 0.99 && row.direction >= 0.9)
+        ++won[c.name];
+      if (c.options.method == PrintableMethod::kChen && no_worse(row, paper, &Row::std_filtered))
+        ++chen_reproduced[c.name];
     }
   }
-  std::printf("\n| method | printable | mean seconds |\n|---|---|---|\n");
-  for (PrintableMethod m : methods) {
-    const std::string method(method_name(m));
-    std::printf("| %s | %d / %d | %.2f |\n", method.c_str(), ok[method], total[method],
-                total[method] ? seconds[method] / total[method] : 0.0);
-  }
-  std::printf("\nFidelity std no worse than both baselines: chen on %d / %d inputs, wrap on %d / %d.\n",
-              chen_std_best, compared, wrap_std_best, compared);
+  std::printf("\n| method | printable, one shell | inputs won | mean seconds |\n|---|---|---|---|\n");
+  for (const Config& c : run)
+    std::printf("| %s | %d / %d | %d / %d | %.2f |\n", c.name.c_str(), ok[c.name], total[c.name], won[c.name],
+                compared, total[c.name] ? seconds[c.name] / total[c.name] : 0.0);
+  std::printf("\nWon: printable, one shell, faces within 10 %% of %zu, std, mean and reverse mean no worse "
+              "than both strong baselines, covered >= 99 %%, direction >= 0.9.\n",
+              PrintableOptions{}.remeshing.target_faces);
+  for (const auto& [name, n] : chen_reproduced)
+    std::printf("%s: std on the filtered strands no worse than both paper-like baselines on %d / %d inputs.\n",
+                name.c_str(), n, compared);
   if (!json_path.empty()) std::ofstream(json_path) << rows.dump(2) << "\n";
   return 0;
 }

@@ -37,6 +37,23 @@ void ChenOptions::validate(const std::string& path) const {
   poisson.validate(path + ".poisson");
 }
 
+Strands chen_filter_strands(const Strands& strands, const ChenOptions& options) {
+  // Section 4.1, strand filtering: QuickBundles with C clusters, then eq. 1.
+  // With fewer than ~2C strands most clusters hold one or two strands and
+  // the filter's threshold sigma N / C falls below one strand: it would
+  // keep everything at the cost of a clustering, or drop real hair.
+  const std::size_t c = options.filter_clusters;
+  if (c == 0 || strands.num_strands() < 2 * c) return strands;
+  QuickBundlesCountOptions qo;
+  qo.num_feature_points = options.filter_feature_points;
+  const QuickBundlesResult qb = quickbundles_with_count(strands, c, qo);
+  std::size_t dropped = 0;
+  Strands kept = filter_small_bundles(strands, qb, options.filter_sigma, &dropped);
+  log_debug("chen: filter kept ", kept.num_strands(), " strands, dropped ", dropped, " in ",
+            qb.num_clusters(), " clusters");
+  return kept;
+}
+
 TriMesh reconstruct_chen(const Strands& input, const TriMesh* head, const ChenOptions& options,
                          ChenStats* stats, Report* run) {
   options.validate();
@@ -63,22 +80,9 @@ TriMesh reconstruct_chen(const Strands& input, const TriMesh* head, const ChenOp
                       std::to_string(input.num_strands()) + " (" + std::to_string(degenerate) +
                       " have no extent)");
 
-  // Section 4.1, strand filtering: QuickBundles with C clusters, then eq. 1.
-  // With fewer than ~2C strands most clusters hold one or two strands and
-  // the filter's threshold sigma N / C falls below one strand: it would
-  // keep everything at the cost of a clustering, or drop real hair.
   {
     ScopedStage stage(run, "filter");
-    const std::size_t c = options.filter_clusters;
-    if (c > 0 && strands.num_strands() >= 2 * c) {
-      QuickBundlesCountOptions qo;
-      qo.num_feature_points = options.filter_feature_points;
-      const QuickBundlesResult qb = quickbundles_with_count(strands, c, qo);
-      std::size_t dropped = 0;
-      strands = filter_small_bundles(strands, qb, options.filter_sigma, &dropped);
-      log_debug("chen: filter kept ", strands.num_strands(), " strands, dropped ", dropped,
-                " in ", qb.num_clusters(), " clusters");
-    }
+    strands = chen_filter_strands(strands, options);
     st.filtered_strands = strands.num_strands();
   }
   if (strands.num_strands() < 4)

@@ -71,6 +71,14 @@ struct ChenStats {
   }
 };
 
+// Section 4.1's strand filter: QuickBundles with filter_clusters clusters
+// of filter_feature_points points, then eq. 1 drops the clusters with
+// W_c <= sigma N / C (flyaways). Hairstyles of fewer than 2 C strands are
+// returned whole (most clusters would hold one or two strands). The
+// strands as given (no calibration needed: the clustering is rotation
+// invariant).
+Strands chen_filter_strands(const Strands& strands, const ChenOptions& options);
+
 // Poisson surface of the hairstyle, in the input's frame and unit (the
 // calibration is undone), closed but not yet remeshed or repaired. head: the
 // head mesh in the strands' frame and unit, or null. Stage times (filter,

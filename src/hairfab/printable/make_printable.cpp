@@ -39,6 +39,7 @@ TriMesh run_stages(const Strands& strands, const TriMesh* head, const PrintableO
     hair_surface = mesh;
     mesh = stage::merge_head(*hair_surface, *head, r);
   }
+  if (options.single_shell) mesh = stage::keep_largest_shell(std::move(mesh), r);
   stage::RemeshResult remeshed = stage::remesh(std::move(mesh), options, r.mm_per_unit, r);
   mesh = std::move(remeshed.mesh);
   stage::direction_field(mesh, used, hair_surface ? &*hair_surface : nullptr, r);

@@ -37,7 +37,9 @@
 //   remesh.applied {attempt, edge, faces}  the remeshed surface was kept
 //   remesh.kept_original                   every attempt failed: the surface before remeshing
 //   wrap.thin_retry {offset_mm, thin_fraction} wrap failed only thickness: run again thicker
-// Counters: remesh_attempts, output_faces, output_vertices. Metrics (with
+//   shells.dropped {count, faces, area_fraction} single_shell: shells other than the largest
+//                                          were dropped (area_fraction: of the whole surface)
+// Counters: remesh_attempts, output_faces, output_vertices, dropped_shells. Metrics (with
 // measure): mean_distance_mm, std_distance_mm, hausdorff_mm at print size.
 #pragma once
 
@@ -103,6 +105,10 @@ struct PrintableOptions {
   bool wrap_thin_retry = true;
   // Union of hair and head into one solid (needs a closed head mesh).
   bool merge_head = false;
+  // One solid: shells other than the largest (a flyaway lock that floats
+  // apart from the rest falls off the print) are dropped before remeshing
+  // and counted, and the final check fails a mesh of several shells.
+  bool single_shell = true;
   // Compute FidelityMetrics against the input strands.
   bool measure = true;
   FidelityOptions fidelity{.max_strand_points = 100'000};
@@ -135,6 +141,9 @@ struct PrintableOptions {
     v("wrap_thin_retry", s.wrap_thin_retry,
       {.help = "wrap: wrap once more with a 1.5x offset when only the thickness check fails"});
     v("merge_head", s.merge_head, {.help = "unite hair and (closed) head into one solid", .flag = "merge-head"});
+    v("single_shell", s.single_shell,
+      {.help = "one solid: drop shells other than the largest (floating flyaways) and require one shell",
+       .flag = "multiple-shells"});
     v("measure", s.measure, {.help = "compute the fidelity metrics against the strands"});
     v("fidelity", s.fidelity);
   }

@@ -6,6 +6,7 @@
 #include <utility>
 #include <vector>
 
+#include "hairfab/core/mesh_topology.h"
 #include "hairfab/geometry/mesh_boolean.h"
 #include "hairfab/geometry/mesh_wrap.h"
 #include "hairfab/printable/direction_field.h"
@@ -168,8 +169,41 @@ TriMesh merge_head(const TriMesh& hair, const TriMesh& head, PrintableReport& r)
   return mesh_union(hair, head);
 }
 
+TriMesh keep_largest_shell(TriMesh mesh, PrintableReport& r) {
+  std::size_t shells = 0;
+  const std::vector<std::uint32_t> shell = MeshTopology(mesh).face_components(&shells);
+  r.run.set_counter("dropped_shells", 0);
+  if (shells <= 1) return mesh;
+  std::vector<double> area(shells, 0.0);
+  for (std::size_t f = 0; f < mesh.num_faces(); ++f) area[shell[f]] += 0.5 * double(mesh.face_normal(f).norm());
+  const std::uint32_t keep = std::uint32_t(std::max_element(area.begin(), area.end()) - area.begin());
+  double total = 0;
+  for (double a : area) total += a;
+  // The kept faces, on their own vertices (in the old order).
+  std::vector<std::uint32_t> remap(mesh.num_vertices(), std::uint32_t(-1));
+  TriMesh kept;
+  kept.unit = mesh.unit;
+  for (std::size_t f = 0; f < mesh.num_faces(); ++f) {
+    if (shell[f] != keep) continue;
+    for (const std::uint32_t v : mesh.faces[f]) remap[v] = 0;  // used; numbered below
+    kept.faces.push_back(mesh.faces[f]);
+  }
+  std::uint32_t next = 0;
+  for (std::size_t v = 0; v < mesh.num_vertices(); ++v)
+    if (remap[v] != std::uint32_t(-1)) remap[v] = next++, kept.positions.push_back(mesh.positions[v]);
+  for (Face& face : kept.faces)
+    for (std::uint32_t& v : face) v = remap[v];
+  const std::size_t dropped_faces = mesh.num_faces() - kept.num_faces();
+  r.run.set_counter("dropped_shells", count(shells - 1));
+  r.run.add_event("shells.dropped", {{"count", count(shells - 1)},
+                                     {"faces", count(dropped_faces)},
+                                     {"area_fraction", total > 0 ? 1.0 - area[keep] / total : 0.0}});
+  return kept;
+}
+
 PrintabilityReport final_check(const TriMesh& mesh, const PrintableOptions& options, double mm_per_unit) {
   PrintabilityOptions po;
+  po.single_shell = options.single_shell;
   if (options.check_thickness) {
     po.print_height_mm = mm_per_unit * y_extent(mesh.positions);
     po.min_wall_mm = options.min_wall_mm;

@@ -68,6 +68,11 @@ TriMesh rewrap(const TriMesh& reconstructed, TriMesh repaired, const PrintableOp
 // Stage "merge_head": the union of the hair surface and the (closed) head.
 TriMesh merge_head(const TriMesh& hair, const TriMesh& head, PrintableReport& report);
 
+// single_shell: the largest shell (by area) alone; the others (floating
+// flyaway pieces, or hair apart from the head after merge_head) are
+// dropped, with a shells.dropped event and the dropped_shells counter.
+TriMesh keep_largest_shell(TriMesh mesh, PrintableReport& report);
+
 // The final check: topology, self-intersections and, with
 // options.check_thickness, the wall thickness at print size (the mesh's
 // height times mm_per_unit).

@@ -128,6 +128,35 @@ TEST(PrintableStages, MergeHeadGivesOneShell) {
   EXPECT_EQ(stage_names(r), std::vector<std::string>{"merge_head"});
 }
 
+TEST(PrintableStages, KeepLargestShellDropsFloatingPiecesAndCountsThem) {
+  // A big sphere and two small ones apart from it (flyaway pieces).
+  TriMesh m = testing::make_icosphere(1.f, 3);
+  const TriMesh big = m;
+  m.append(translated(testing::make_icosphere(0.2f, 2), Vec3f(3, 0, 0)));
+  m.append(translated(testing::make_icosphere(0.3f, 2), Vec3f(0, 3, 0)));
+  PrintableReport r;
+  const TriMesh kept = stage::keep_largest_shell(m, r);
+  EXPECT_EQ(kept.positions, big.positions);  // the same faces on the same vertices
+  EXPECT_EQ(kept.faces, big.faces);
+  EXPECT_EQ(r.run.counter("dropped_shells"), 2);
+  const ReportEvent* e = r.run.find_event("shells.dropped");
+  ASSERT_NE(e, nullptr);
+  EXPECT_EQ(e->number("count"), 2.0);
+  EXPECT_EQ(e->number("faces"), double(m.num_faces() - big.num_faces()));
+  EXPECT_NEAR(e->number("area_fraction"), (0.04 + 0.09) / (1 + 0.04 + 0.09), 0.01);
+  // One shell: unchanged, no event.
+  PrintableReport one;
+  EXPECT_EQ(stage::keep_largest_shell(big, one).faces, big.faces);
+  EXPECT_FALSE(one.run.has_event("shells.dropped"));
+  EXPECT_EQ(one.run.counter("dropped_shells"), 0);
+  // The final check fails several shells unless single_shell is off.
+  PrintableOptions o;
+  o.check_thickness = false;
+  EXPECT_FALSE(stage::final_check(m, o, 1.0).printable());
+  o.single_shell = false;
+  EXPECT_TRUE(stage::final_check(m, o, 1.0).printable());
+}
+
 TEST(PrintableStages, FinalCheckMeasuresThicknessAtPrintSize) {
   const TriMesh sphere = testing::make_icosphere(1.f, 2);  // 2 units high
   PrintableOptions o;
