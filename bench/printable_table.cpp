@@ -17,6 +17,7 @@
 // Prints Markdown; `--json FILE` also writes the raw rows.
 //
 //   build/bench/printable_table [--quick] [--only NAME[,NAME]] [--json rows.json] > table.md
+#include <algorithm>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -128,51 +129,41 @@ std::string fmt(double v, const char* f = "%.3f") {
   return buf;
 }
 
+// One row's measurements, from its JSON (printable false when it failed).
 struct Row {
   bool printable = false;
-  std::size_t shells = 0, faces = 0;
-  double mean = 0, std = 0, mean_filtered = 0, std_filtered = 0;  // mm
-  double covered = 0, reverse = 0, direction = -1, seconds = 0;
+  std::size_t faces = 0;
+  double mean = 0, std = 0, std_filtered = 0, covered = 0, reverse = 0, direction = -1;
 };
 
-}  // namespace
+Row row_of(const nlohmann::ordered_json& j) {
+  Row r;
+  r.printable = j.value("printable", false);
+  if (!r.printable) return r;
+  r.faces = j["faces"];
+  r.mean = j["mean_mm"], r.std = j["std_mm"], r.std_filtered = j["filtered_std_mm"];
+  r.covered = j["covered_fraction"], r.reverse = j["mean_reverse_mm"], r.direction = j["direction_agreement"];
+  return r;
+}
 
-int main(int argc, char** argv) {
-  bool quick = false;
-  std::string json_path, only;
-  for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--quick")) quick = true;
-    else if (!std::strcmp(argv[i], "--json") && i + 1 < argc) json_path = argv[++i];
-    else if (!std::strcmp(argv[i], "--only") && i + 1 < argc) only = std::string(",") + argv[++i] + ",";
-    else {
-      std::fprintf(stderr, "usage: printable_table [--quick] [--only CONFIG[,CONFIG]] [--json FILE]\n");
-      return 2;
-    }
-  }
-  set_log_level(LogLevel::kError);
-  std::vector<Config> all = configs(), run;
-  for (Config& c : all)
-    if (only.empty() || only.find("," + c.name + ",") != std::string::npos) run.push_back(std::move(c));
+// Runs every config on the inputs of this shard (index % shards == shard).
+nlohmann::ordered_json run_rows(const std::vector<Config>& run, bool quick, int shard, int shards) {
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();
-  std::map<std::string, int> ok, won, total, chen_reproduced;
-  std::map<std::string, double> seconds;
-  int compared = 0;
-  std::printf("| input | head | strands | method | printable | shells | faces | mean mm | std mm | "
-              "filtered mean mm | filtered std mm | covered %% | reverse mm | direction | seconds | stages (s) |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
-  for (const Input& input : inputs(quick)) {
+  const std::vector<Input> all = inputs(quick);
+  for (std::size_t k = 0; k < all.size(); ++k) {
+    if (int(k % std::size_t(shards)) != shard) continue;
+    const Input& input = all[k];
     const Strands filtered = chen_filter_strands(input.strands, ChenOptions{});
-    std::map<std::string, Row> by_config;
     for (const Config& config : run) {
       PrintableReport r;
       nlohmann::ordered_json row;
+      row["index"] = k;  // the input's place in the table (shards interleave)
       row["input"] = input.name;
       row["head"] = input.head_name;
       row["strands"] = input.strands.num_strands();
       row["filtered_strands"] = filtered.num_strands();
       row["method"] = config.name;
-      Row out;
-      std::string stages, cells = "- | - | - | - | - | - | - | - | -";
+      bool one_solid = false;
       try {
         const TriMesh mesh =
             make_printable(input.strands, input.head ? &*input.head : nullptr, config.options, &r);
@@ -180,62 +171,85 @@ int main(int argc, char** argv) {
         FidelityOptions fo = config.options.fidelity;
         fo.coverage_distance = config.options.min_wall_mm / mm;
         const FidelityMetrics on_filtered = measure_fidelity(mesh, filtered, fo);
-        out.printable = r.check.shells == 1;
-        out.shells = r.check.shells;
-        out.faces = mesh.num_faces();
-        out.mean = r.fidelity->mean_distance * mm, out.std = r.fidelity->std_distance * mm;
-        out.mean_filtered = on_filtered.mean_distance * mm, out.std_filtered = on_filtered.std_distance * mm;
-        out.covered = r.fidelity->covered_fraction, out.reverse = r.fidelity->mean_reverse * mm;
-        out.direction = r.fidelity->direction_agreement;
-        cells = std::to_string(out.shells) + " | " + std::to_string(out.faces) + " | " + fmt(out.mean) + " | " +
-                fmt(out.std) + " | " + fmt(out.mean_filtered) + " | " + fmt(out.std_filtered) + " | " +
-                fmt(100 * out.covered, "%.2f") + " | " + fmt(out.reverse) + " | " + fmt(out.direction, "%.3f");
-        row["shells"] = out.shells;
-        row["faces"] = out.faces;
-        row["mean_mm"] = out.mean, row["std_mm"] = out.std;
-        row["filtered_mean_mm"] = out.mean_filtered, row["filtered_std_mm"] = out.std_filtered;
-        row["covered_fraction"] = out.covered, row["mean_reverse_mm"] = out.reverse;
-        row["direction_agreement"] = out.direction;
+        one_solid = r.check.shells == 1;
+        row["shells"] = r.check.shells;
+        row["dropped_shells"] = r.run.counter("dropped_shells");
+        row["faces"] = mesh.num_faces();
+        row["mean_mm"] = r.fidelity->mean_distance * mm;
+        row["std_mm"] = r.fidelity->std_distance * mm;
+        row["filtered_mean_mm"] = on_filtered.mean_distance * mm;
+        row["filtered_std_mm"] = on_filtered.std_distance * mm;
+        row["covered_fraction"] = r.fidelity->covered_fraction;
+        row["mean_reverse_mm"] = r.fidelity->mean_reverse * mm;
+        row["direction_agreement"] = r.fidelity->direction_agreement;
         row["hausdorff_mm"] = r.fidelity->hausdorff * mm;
-        if (out.printable) ++ok[config.name];
       } catch (const Error& e) {
         row["error"] = e.what();
-        std::fprintf(stderr, "%s / %s: %s\n", input.name.c_str(), config.name.c_str(), e.what());
       }
-      out.seconds = r.total_seconds;
-      by_config[config.name] = out;
-      ++total[config.name];
-      seconds[config.name] += r.total_seconds;
-      for (const StageTime& stage : r.run.stages) {
-        stages += (stages.empty() ? "" : ", ") + stage.name + " " + fmt(stage.seconds, "%.2f");
-        row["stage_seconds"][stage.name] = stage.seconds;
-      }
-      row["printable"] = out.printable;
+      row["printable"] = one_solid;
       row["seconds"] = r.total_seconds;
-      rows.push_back(row);
-      std::printf("| %s | %s | %zu | %s | %s | %s | %.2f | %s |\n", input.name.c_str(), input.head_name.c_str(),
-                  input.strands.num_strands(), config.name.c_str(), out.printable ? "yes" : "**no**",
-                  cells.c_str(), r.total_seconds, stages.c_str());
-      std::fflush(stdout);
+      for (const StageTime& stage : r.run.stages) row["stages"].push_back({stage.name, stage.seconds});
+      std::fprintf(stderr, "%s / %s: %s, %.1f s%s%s\n", input.name.c_str(), config.name.c_str(),
+                   one_solid ? "printable" : "FAILED", r.total_seconds, row.contains("error") ? ": " : "",
+                   row.contains("error") ? std::string(row["error"]).c_str() : "");
+      rows.push_back(std::move(row));
     }
-    // Wins against the strong baselines; Chen's reproduction target
-    // against the paper-like ones (std no worse than both, Fig. 10).
+  }
+  return rows;
+}
+
+// The Markdown table and the summary of rows (grouped by input, in order).
+void print_table(const nlohmann::ordered_json& rows, const std::vector<Config>& run) {
+  std::printf("| input | head | strands | method | printable | shells (dropped) | faces | mean mm | std mm | "
+              "filtered mean mm | filtered std mm | covered %% | reverse mm | direction | seconds | stages (s) |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  std::vector<std::string> order;
+  std::map<std::string, std::map<std::string, Row>> by_input;
+  std::map<std::string, int> ok, won, total, chen_reproduced;
+  std::map<std::string, double> seconds;
+  for (const auto& j : rows) {
+    const std::string input = j["input"], method = j["method"];
+    if (!by_input.count(input)) order.push_back(input);
+    by_input[input][method] = row_of(j);
+    ++total[method];
+    seconds[method] += double(j["seconds"]);
+    std::string cells = "- | - | - | - | - | - | - | - | - | -", stages;
+    if (j.contains("faces")) {
+      cells = std::to_string(int(j["shells"])) + " (" + std::to_string(int(j["dropped_shells"])) + ") | " +
+              std::to_string(int(j["faces"])) + " | " + fmt(j["mean_mm"]) + " | " + fmt(j["std_mm"]) + " | " +
+              fmt(j["filtered_mean_mm"]) + " | " + fmt(j["filtered_std_mm"]) + " | " +
+              fmt(100.0 * double(j["covered_fraction"]), "%.2f") + " | " + fmt(j["mean_reverse_mm"]) + " | " +
+              fmt(j["direction_agreement"]);
+    }
+    if (j.contains("stages"))
+      for (const auto& st : j["stages"])
+        stages += (stages.empty() ? "" : ", ") + std::string(st[0]) + " " + fmt(st[1], "%.2f");
+    if (j.value("printable", false)) ++ok[method];
+    std::printf("| %s | %s | %d | %s | %s | %s | %.2f | %s |\n", input.c_str(), std::string(j["head"]).c_str(),
+                int(j["strands"]), method.c_str(), j.value("printable", false) ? "yes" : "**no**", cells.c_str(),
+                double(j["seconds"]), stages.c_str());
+  }
+  // Wins against the strong baselines; Chen's reproduction target against
+  // the paper-like ones (std no worse than both, Fig. 10).
+  auto no_worse = [](const Row& r, const std::vector<const Row*>& base, double Row::*field) {
+    for (const Row* b : base)
+      if (b && r.*field > b->*field) return false;
+    return true;
+  };
+  const double target_faces = double(PrintableOptions{}.remeshing.target_faces);
+  for (const std::string& input : order) {
+    std::map<std::string, Row>& rows_of = by_input[input];
     std::vector<const Row*> strong, paper;
     for (const Config& c : run) {
-      const Row& row = by_config[c.name];
-      if (c.strong_baseline) strong.push_back(row.printable ? &row : nullptr);
-      if (c.paper_baseline) paper.push_back(row.printable ? &row : nullptr);
+      const auto it = rows_of.find(c.name);
+      const Row* row = it != rows_of.end() && it->second.printable ? &it->second : nullptr;
+      if (c.strong_baseline) strong.push_back(row);
+      if (c.paper_baseline) paper.push_back(row);
     }
-    auto no_worse = [](const Row& r, const std::vector<const Row*>& base, double Row::*field) {
-      for (const Row* b : base)
-        if (b && r.*field > b->*field) return false;
-      return true;
-    };
-    const double target_faces = double(PrintableOptions{}.remeshing.target_faces);
-    ++compared;
     for (const Config& c : run) {
-      const Row& row = by_config[c.name];
-      if (!row.printable) continue;
+      const auto it = rows_of.find(c.name);
+      if (it == rows_of.end() || !it->second.printable) continue;
+      const Row& row = it->second;
       const bool faces_ok = std::abs(double(row.faces) / target_faces - 1.0) <= 0.1;
       if (faces_ok && no_worse(row, strong, &Row::std) && no_worse(row, strong, &Row::mean) &&
           no_worse(row, strong, &Row::reverse) && row.covered >= 0.99 && row.direction >= 0.9)
@@ -244,16 +258,61 @@ int main(int argc, char** argv) {
         ++chen_reproduced[c.name];
     }
   }
+  const int inputs_count = int(order.size());
   std::printf("\n| method | printable, one shell | inputs won | mean seconds |\n|---|---|---|---|\n");
   for (const Config& c : run)
     std::printf("| %s | %d / %d | %d / %d | %.2f |\n", c.name.c_str(), ok[c.name], total[c.name], won[c.name],
-                compared, total[c.name] ? seconds[c.name] / total[c.name] : 0.0);
+                inputs_count, total[c.name] ? seconds[c.name] / total[c.name] : 0.0);
   std::printf("\nWon: printable, one shell, faces within 10 %% of %zu, std, mean and reverse mean no worse "
               "than both strong baselines, covered >= 99 %%, direction >= 0.9.\n",
               PrintableOptions{}.remeshing.target_faces);
-  for (const auto& [name, n] : chen_reproduced)
-    std::printf("%s: std on the filtered strands no worse than both paper-like baselines on %d / %d inputs.\n",
-                name.c_str(), n, compared);
+  for (const Config& c : run)
+    if (c.options.method == PrintableMethod::kChen)
+      std::printf("%s: std on the filtered strands no worse than both paper-like baselines on %d / %d inputs.\n",
+                  c.name.c_str(), chen_reproduced[c.name], inputs_count);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  bool quick = false;
+  int shard = 0, shards = 1;
+  std::string json_path, only, from_json;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--quick")) quick = true;
+    else if (!std::strcmp(argv[i], "--json") && i + 1 < argc) json_path = argv[++i];
+    else if (!std::strcmp(argv[i], "--only") && i + 1 < argc) only = std::string(",") + argv[++i] + ",";
+    else if (!std::strcmp(argv[i], "--from-json") && i + 1 < argc) from_json = argv[++i];
+    else if (!std::strcmp(argv[i], "--shard") && i + 1 < argc &&
+             std::sscanf(argv[++i], "%d/%d", &shard, &shards) == 2 && shards > 0 && shard >= 0 && shard < shards) {
+    } else {
+      std::fprintf(stderr,
+                   "usage: printable_table [--quick] [--only CONFIG[,CONFIG]] [--shard K/N] [--json FILE]\n"
+                   "       printable_table --from-json FILE[,FILE...]   (the table of saved rows)\n");
+      return 2;
+    }
+  }
+  set_log_level(LogLevel::kError);
+  std::vector<Config> run;
+  for (Config& c : configs())
+    if (only.empty() || only.find("," + c.name + ",") != std::string::npos) run.push_back(std::move(c));
+  nlohmann::ordered_json rows = nlohmann::ordered_json::array();
+  if (!from_json.empty()) {
+    std::stringstream files(from_json);
+    for (std::string f; std::getline(files, f, ',');) {
+      std::ifstream in(f);
+      if (!in) {
+        std::fprintf(stderr, "printable_table: cannot read %s\n", f.c_str());
+        return 1;
+      }
+      for (auto& row : nlohmann::ordered_json::parse(in)) rows.push_back(std::move(row));
+    }
+  } else {
+    rows = run_rows(run, quick, shard, shards);
+  }
+  std::stable_sort(rows.begin(), rows.end(),
+                   [](const auto& a, const auto& b) { return a.value("index", 0) < b.value("index", 0); });
+  print_table(rows, run);
   if (!json_path.empty()) std::ofstream(json_path) << rows.dump(2) << "\n";
   return 0;
 }

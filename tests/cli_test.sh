@@ -113,7 +113,10 @@ done
 # PrusaSlicer and admesh accept; bad input and flags get clear errors.
 check pr_gen 0 'wrote' -- "$HF" generate --style wavy --count 600 --points 32 -o "$T/p.data" --head-out "$T/phead.obj"
 for m in chen wrap voxel sdf; do
-  check "printable_$m" 0 'printable' -- "$HF" printable "$T/p.data" --method $m --faces 20000 -o "$T/p_$m.stl" --report "$T/p_$m.json" --dir
+  # The paper-like sdf resolution: at the strong default this sparse
+  # hairstyle becomes thin tubes whose remeshing fails twice (~70 s).
+  extra=(); [ $m = sdf ] && extra=(--set sdf.diagonal_divisions=100)
+  check "printable_$m" 0 'printable' -- "$HF" printable "$T/p.data" --method $m "${extra[@]}" --faces 20000 -o "$T/p_$m.stl" --report "$T/p_$m.json" --dir
   check "printable_${m}_check" 0 'printable' -- "$HF" check "$T/p_$m.stl" --height 200mm
   check "printable_${m}_report" 0 '"std_distance"' -- cat "$T/p_$m.json"
   check "printable_${m}_dir" 0 '^0 [0-9]+' -- head -2 "$T/p_$m.dir"
@@ -127,6 +130,12 @@ done
 check printable_ply_dir 0 'wrote' -- "$HF" printable "$T/p.data" --method wrap --faces 5000 -o "$T/p.ply"
 check printable_ply_has_dirs 0 'property float dx' -- head -c 2000 "$T/p.ply"
 check printable_merge 0 '1 shell' -- "$HF" printable "$T/p.data" --method chen --faces 20000 --head "$T/phead.obj" --merge-head -o "$T/merged.stl"
+# One solid by default: the wrap's floating pieces are dropped and counted.
+check printable_wrap_merge 0 '1 shell' -- "$HF" printable "$T/p.data" --method wrap --faces 20000 --head "$T/phead.obj" --merge-head -o "$T/wmerged.stl" --report "$T/wmerged.json"
+check printable_wrap_merge_counted 0 '"dropped_shells": [0-9]+' -- cat "$T/wmerged.json"
+check printable_wrap_merge_one_shell 0 'printable' -- "$HF" check --single-shell --no-self-intersections "$T/wmerged.stl"
+# Eq. 2 measures dis in metres: a file without a unit says what it assumed.
+check printable_assumed_unit 0 'takes them to be in cm' -- "$HF" printable "$T/c.tfx" --method chen --faces 5000 -o "$T/tfx.stl"
 check compare 0 'std_distance' -- "$HF" compare "$T/p_chen.stl" "$T/p.data"
 check compare_json 0 '"hausdorff"' -- "$HF" compare --json "$T/p_wrap.stl" "$T/p.data"
 check printable_no_input 2 'input file or --batch' -- "$HF" printable -o "$T/x.stl"

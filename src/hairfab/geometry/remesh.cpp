@@ -45,9 +45,13 @@ using detail::CgalMesh;
 // edge, and the face count, to come out near the request. Measured on
 // bumpy spheres with jittered vertices (edge lengths spread as in a
 // reconstruction), coarsened and refined up to 20x, 3 iterations: face
-// count 0.95-1.00 of the target. Meshes whose edges all have one length
-// (a lat-long sphere) can land anywhere in CGAL's band: 0.8-1.2.
-constexpr double kCgalTargetScale = 1.10;
+// count 0.95-1.00 of the target; but on hair surfaces (alpha wraps and
+// Poisson surfaces of 2k-11k strand hairstyles, thin locks and tight
+// curvature, where more edges collapse) 0.92-0.94 at 1.10, so the scale is
+// 1.06 = 1.10 sqrt(0.93): hair within a few % of the request, spheres
+// 1.02-1.08. Meshes whose edges all have one length (a lat-long sphere)
+// can land anywhere in CGAL's band: 0.8-1.2.
+constexpr double kCgalTargetScale = 1.06;
 constexpr std::size_t kMaxFaces = 10'000'000;
 
 // Faces of an equilateral triangulation with edge length l of area a.

@@ -63,22 +63,36 @@ TriMesh make_printable(const Strands& strands, const TriMesh* head, const Printa
   PrintableReport& r = report ? *report : local;
   r = PrintableReport{};
   const PrintableOptions resolved = printable_stages::resolve_options(options);
-  try {
-    return run_stages(strands, head, resolved, r);
-  } catch (const NotPrintableError&) {
-    const std::optional<PrintableOptions> thicker = printable_stages::thin_retry_options(resolved, r);
-    if (!thicker) throw;
-    // The second run's report, with the first run's stages renamed
-    // "first_<stage>" and its events kept before the retry's.
-    PrintableReport first = std::move(r);
-    r = PrintableReport{};
-    for (const StageTime& s : first.run.stages) r.run.add_stage("first_" + s.name, s.seconds);
-    r.run.events = std::move(first.run.events);
-    r.run.add_event("wrap.thin_retry",
-                    {{"offset_mm", *thicker->wrap.offset_mm}, {"thin_fraction", first.check.thin_fraction}});
-    TriMesh mesh = run_stages(strands, head, *thicker, r);
-    r.total_seconds += first.total_seconds;
-    return mesh;
+  // Earlier runs' stage names get these prefixes in the report.
+  static constexpr const char* kRunPrefixes[] = {"first_", "second_"};
+  PrintableOptions current = resolved;
+  double earlier_seconds = 0;
+  for (int retry = 0;; ++retry) {
+    try {
+      TriMesh mesh = run_stages(strands, head, current, r);
+      r.total_seconds += earlier_seconds;
+      return mesh;
+    } catch (const NotPrintableError&) {
+      const std::optional<PrintableOptions> thicker =
+          retry < int(std::size(kRunPrefixes)) ? printable_stages::thin_retry_options(current, r) : std::nullopt;
+      if (!thicker) {
+        r.total_seconds += earlier_seconds;
+        throw;
+      }
+      // The next run's report, with this run's stages renamed
+      // "first_<stage>" (then "second_<stage>") and the events kept
+      // before the retry's.
+      PrintableReport failed = std::move(r);
+      r = PrintableReport{};
+      r.run.stages = std::move(failed.run.stages);
+      for (StageTime& s : r.run.stages)
+        if (s.name.rfind("first_", 0) != 0) s.name = kRunPrefixes[retry] + s.name;
+      r.run.events = std::move(failed.run.events);
+      r.run.add_event("wrap.thin_retry",
+                      {{"offset_mm", *thicker->wrap.offset_mm}, {"thin_fraction", failed.check.thin_fraction}});
+      earlier_seconds += failed.total_seconds;
+      current = *thicker;
+    }
   }
 }
 

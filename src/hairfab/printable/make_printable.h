@@ -14,8 +14,9 @@
 // check at print size -> fidelity metrics. The output is never returned
 // unless it passes check_printability: the pipeline repairs, and otherwise
 // throws NotPrintableError with the failed checks. `wrap` results that fail
-// only the thickness check run once more with a 1.5x offset; the first
-// run's stages are then kept with the prefix "first_" ("first_wrap", ...),
+// only the thickness check run again with a 1.5x offset, up to twice (1.5x,
+// then 2.25x: sparse hair); the earlier runs' stages are then kept with the
+// prefixes "first_" and "second_" ("first_wrap", ...),
 // its events before the "wrap.thin_retry" event.
 //
 // Print size: the bounding-box height (y extent) of the hairstyle, or of
@@ -83,7 +84,7 @@ inline std::optional<PrintableMethod> parse_method(std::string_view name) {
 }
 
 struct PrintableOptions {
-  PrintableMethod method = PrintableMethod::kChen;
+  PrintableMethod method = PrintableMethod::kWrap;
   ChenOptions chen;
   WrapOptions wrap;
   VoxelOptions voxel;
@@ -101,7 +102,7 @@ struct PrintableOptions {
   double max_thin_fraction = 0.05;
   bool check_thickness = true;
   // wrap: when the result fails only the thickness check (sparse hair,
-  // tubes), wrap once more with a 1.5x offset before failing.
+  // tubes), wrap again with a 1.5x offset, up to twice, before failing.
   bool wrap_thin_retry = true;
   // Union of hair and head into one solid (needs a closed head mesh).
   bool merge_head = false;
@@ -139,7 +140,7 @@ struct PrintableOptions {
       {.min = 0, .max = 1, .help = "largest area fraction allowed below the minimum wall", .flag = "max-thin"});
     v("check_thickness", s.check_thickness, {.help = "check the wall thickness at print size", .flag = "no-thickness"});
     v("wrap_thin_retry", s.wrap_thin_retry,
-      {.help = "wrap: wrap once more with a 1.5x offset when only the thickness check fails"});
+      {.help = "wrap: wrap again with a 1.5x offset (up to twice) when only the thickness check fails"});
     v("merge_head", s.merge_head, {.help = "unite hair and (closed) head into one solid", .flag = "merge-head"});
     v("single_shell", s.single_shell,
       {.help = "one solid: drop shells other than the largest (floating flyaways) and require one shell",
@@ -153,7 +154,7 @@ struct PrintableOptions {
 };
 
 struct PrintableReport {
-  PrintableMethod method = PrintableMethod::kChen;
+  PrintableMethod method = PrintableMethod::kWrap;
   std::size_t input_strands = 0;
   std::size_t input_points = 0;
   std::size_t used_strands = 0;       // after dropping unusable strands

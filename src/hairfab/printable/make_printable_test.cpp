@@ -283,9 +283,10 @@ TEST(MakePrintable, SingleStrandIsPrintableOrRefusedClearly) {
 }
 
 // One 10 cm strand at 200 mm: its tube is too thin, so the wrap runs again
-// with a 1.5x offset (the report keeps the first run's stages as first_*)
-// and, still too thin for a strand this sparse, fails with the checks.
-TEST(MakePrintable, ThinWrapIsRetriedOnceWithALargerOffset) {
+// with a 1.5x offset, then 2.25x (the report keeps the earlier runs' stages
+// as first_* and second_*) and, still too thin for a strand this sparse,
+// fails with the checks.
+TEST(MakePrintable, ThinWrapIsRetriedTwiceWithLargerOffsets) {
   Strands one;
   std::vector<Vec3f> pts;
   for (int i = 0; i < 20; ++i) pts.emplace_back(0.5f * std::sin(0.4f * i), 10.f - 0.5f * i, 0.f);
@@ -294,11 +295,12 @@ TEST(MakePrintable, ThinWrapIsRetriedOnceWithALargerOffset) {
   o.remeshing.target_faces = 2'000;
   PrintableReport report;
   EXPECT_THROW(make_printable(one, nullptr, o, &report), NotPrintableError);
-  ASSERT_EQ(report.run.count_events("wrap.thin_retry"), 1u);
+  ASSERT_EQ(report.run.count_events("wrap.thin_retry"), 2u);
   const double first_offset = kWrapOffsetPerWall * o.min_wall_mm;
   EXPECT_DOUBLE_EQ(report.run.find_event("wrap.thin_retry")->number("offset_mm"), 1.5 * first_offset);
-  EXPECT_DOUBLE_EQ(*report.options.wrap.offset_mm, 1.5 * first_offset);
+  EXPECT_DOUBLE_EQ(*report.options.wrap.offset_mm, 2.25 * first_offset);
   EXPECT_GT(report.run.stage_seconds("first_wrap"), 0);
+  EXPECT_GT(report.run.stage_seconds("second_wrap"), 0);
   EXPECT_GT(report.run.stage_seconds("wrap"), 0);
   EXPECT_FALSE(report.check.thick_enough);
   // Without the retry: one run, no first_ stages.

@@ -19,7 +19,12 @@ namespace hairfab::printable_stages {
 namespace {
 
 // The remeshing's retry with shorter edges (20% shorter: ~1.56x the faces).
-constexpr double kEdgeScales[] = {1.0, 0.8};
+// Edge-length scales of the remeshing attempts: the target, then two
+// near it (a fold is a local accident of one remeshing; another edge
+// length rarely folds at the same place, and faces stay within 10 % of
+// the request), then 20 % shorter edges (thin parts that fold at every
+// length near the target).
+constexpr double kEdgeScales[] = {1.0, 0.97, 1.03, 0.8};
 // The wrap's thickness retry multiplies the offset by this.
 constexpr double kThinRetryOffsetScale = 1.5;
 
@@ -213,7 +218,7 @@ PrintabilityReport final_check(const TriMesh& mesh, const PrintableOptions& opti
 }
 
 CheckedMesh repair_remeshed(CheckedMesh remeshed, int attempt, const PrintableOptions& options,
-                            double mm_per_unit, PrintableReport& r) {
+                            double mm_per_unit, PrintableReport& r, bool full_repair) {
   const PrintabilityReport& c = remeshed.check;
   if (!has_remesh_defects(c)) return remeshed;
   // Folds only (the remesher keeps the surface closed and manifold): the
@@ -234,6 +239,7 @@ CheckedMesh repair_remeshed(CheckedMesh remeshed, int attempt, const PrintableOp
       if (!has_remesh_defects(fc)) return {std::move(*fixed), std::move(fc)};
     }
   }
+  if (!full_repair) return remeshed;
   r.run.add_event("remesh.repaired", {{"attempt", std::int64_t{attempt}}, {"problems", join_problems(c)}});
   TriMesh repaired = repair_mesh(remeshed.mesh, options.repair);
   PrintabilityReport rc = final_check(repaired, options, mm_per_unit);
@@ -247,9 +253,10 @@ RemeshResult remesh(TriMesh mesh, const PrintableOptions& options, double mm_per
   const double edge = remeshing.target_edge_length > 0 ? remeshing.target_edge_length
                                                        : edge_length_for_faces(mesh.area(), remeshing.target_faces);
   // Remeshing can fold thin parts onto each other or flatten features
-  // thinner than its edge length. Repair usually resolves a few folded
-  // pairs; when the result still fails the final check, a finer remeshing
-  // is tried, and then the surface is kept as it was.
+  // thinner than its edge length. The local fix usually resolves a few
+  // folded pairs; when the result still fails the final check, the next
+  // edge length of kEdgeScales is tried (the last attempt with the full
+  // repair), and then the surface is kept as it was.
   int attempt = 0;
   for (const double scale : kEdgeScales) {
     ++attempt;
@@ -267,7 +274,11 @@ RemeshResult remesh(TriMesh mesh, const PrintableOptions& options, double mm_per
     }
     ScopedStage stage(&r.run, "remesh_check");
     PrintabilityReport c = final_check(remeshed, options, mm_per_unit);
-    CheckedMesh result = repair_remeshed({std::move(remeshed), std::move(c)}, attempt, options, mm_per_unit, r);
+    // The full repair (~2-4 s on 100k faces, and it rarely succeeds where
+    // the local fix failed) only on the last attempt.
+    const bool last = attempt == int(std::size(kEdgeScales));
+    CheckedMesh result =
+        repair_remeshed({std::move(remeshed), std::move(c)}, attempt, options, mm_per_unit, r, last);
     if (result.check.printable()) {
       r.run.add_event("remesh.applied", {{"attempt", std::int64_t{attempt}},
                                          {"edge", edge * scale},

@@ -87,11 +87,13 @@ struct CheckedMesh {
 // topology (not only its thickness) is fixed, folds first: when it is
 // closed, manifold and oriented and only some faces cross, CGAL's local
 // self-intersection removal around them (event remesh.folds_removed) if
-// that passes the final check; else the full repair_mesh (event
+// that passes the final check (or leaves it sound but too thin: repair
+// cannot thicken); else, with full_repair, the full repair_mesh (event
 // remesh.repaired). Returns the surface and its new check; a surface
-// without such defects comes back unchanged.
+// without such defects, or one the local fix cannot mend without
+// full_repair, comes back unchanged.
 CheckedMesh repair_remeshed(CheckedMesh remeshed, int attempt, const PrintableOptions& options,
-                            double mm_per_unit, PrintableReport& report);
+                            double mm_per_unit, PrintableReport& report, bool full_repair = true);
 
 struct RemeshResult {
   TriMesh mesh;

@@ -244,9 +244,15 @@ TEST(PrintableStages, RemeshKeepsTheSurfaceWhenEveryAttemptFails) {
   const stage::RemeshResult out = stage::remesh(m, resolved(o), 50.0, r);
   EXPECT_EQ(out.mesh.faces, m.faces);
   EXPECT_FALSE(out.check.has_value());
-  EXPECT_EQ(r.run.count_events("remesh.failed"), 2u);
-  EXPECT_EQ(r.run.events[1].number("attempt"), 2);
-  EXPECT_NEAR(r.run.events[1].number("edge"), 0.8 * r.run.events[0].number("edge"), 1e-12);
+  // The target, two edge lengths within 3 % of it (faces within 10 % of
+  // the request), then 20 % shorter edges.
+  ASSERT_EQ(r.run.count_events("remesh.failed"), 4u);
+  const double first = r.run.events[0].number("edge");
+  const double scales[] = {1.0, 0.97, 1.03, 0.8};
+  for (int k = 0; k < 4; ++k) {
+    EXPECT_EQ(r.run.events[k].number("attempt"), k + 1);
+    EXPECT_NEAR(r.run.events[k].number("edge"), scales[k] * first, 1e-12);
+  }
   EXPECT_TRUE(r.run.has_event("remesh.kept_original"));
   EXPECT_EQ(r.run.events.back().code, "remesh.kept_original");
 }
@@ -301,7 +307,7 @@ TEST(PrintableStages, CheckThrowsForWhatIsNotPrintable) {
     stage::check(open, std::nullopt, o, failed);
     ADD_FAILURE() << "an open mesh passed";
   } catch (const NotPrintableError& e) {
-    EXPECT_NE(std::string(e.what()).find("chen: the result is not printable"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("wrap: the result is not printable"), std::string::npos) << e.what();
   }
   EXPECT_FALSE(failed.check.closed);
 }
