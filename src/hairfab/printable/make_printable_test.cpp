@@ -284,8 +284,7 @@ TEST(MakePrintable, SingleStrandIsPrintableOrRefusedClearly) {
 
 // One 10 cm strand at 200 mm: its tube is too thin, so the wrap runs again
 // with a 1.5x offset, then 2.25x (the report keeps the earlier runs' stages
-// as first_* and second_*) and, still too thin for a strand this sparse,
-// fails with the checks.
+// as first_* and second_*), thick enough then.
 TEST(MakePrintable, ThinWrapIsRetriedTwiceWithLargerOffsets) {
   Strands one;
   std::vector<Vec3f> pts;
@@ -294,7 +293,7 @@ TEST(MakePrintable, ThinWrapIsRetriedTwiceWithLargerOffsets) {
   PrintableOptions o = fast_options(PrintableMethod::kWrap);
   o.remeshing.target_faces = 2'000;
   PrintableReport report;
-  EXPECT_THROW(make_printable(one, nullptr, o, &report), NotPrintableError);
+  EXPECT_NO_THROW(expect_printable(make_printable(one, nullptr, o, &report)));
   ASSERT_EQ(report.run.count_events("wrap.thin_retry"), 2u);
   const double first_offset = kWrapOffsetPerWall * o.min_wall_mm;
   EXPECT_DOUBLE_EQ(report.run.find_event("wrap.thin_retry")->number("offset_mm"), 1.5 * first_offset);
@@ -302,7 +301,7 @@ TEST(MakePrintable, ThinWrapIsRetriedTwiceWithLargerOffsets) {
   EXPECT_GT(report.run.stage_seconds("first_wrap"), 0);
   EXPECT_GT(report.run.stage_seconds("second_wrap"), 0);
   EXPECT_GT(report.run.stage_seconds("wrap"), 0);
-  EXPECT_FALSE(report.check.thick_enough);
+  EXPECT_TRUE(report.check.thick_enough);
   // Without the retry: one run, no first_ stages.
   o.wrap_thin_retry = false;
   EXPECT_THROW(make_printable(one, nullptr, o, &report), NotPrintableError);
