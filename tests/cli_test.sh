@@ -130,9 +130,11 @@ done
 check printable_ply_dir 0 'wrote' -- "$HF" printable "$T/p.data" --method wrap --faces 5000 -o "$T/p.ply"
 check printable_ply_has_dirs 0 'property float dx' -- head -c 2000 "$T/p.ply"
 check printable_merge 0 '1 shell' -- "$HF" printable "$T/p.data" --method chen --faces 20000 --head "$T/phead.obj" --merge-head -o "$T/merged.stl"
-# One solid by default: the wrap's floating pieces are dropped and counted.
-check printable_wrap_merge 0 '1 shell' -- "$HF" printable "$T/p.data" --method wrap --faces 20000 --head "$T/phead.obj" --merge-head -o "$T/wmerged.stl" --report "$T/wmerged.json"
-check printable_wrap_merge_counted 0 '"dropped_shells": [0-9]+' -- cat "$T/wmerged.json"
+# One solid by default: the wrap's floating pieces are dropped and counted
+# (a 2k-strand wavy hairstyle united with its head: ~70 pieces).
+check pr_gen_2k 0 'wrote' -- "$HF" generate --style wavy --count 2000 --points 32 -o "$T/w2k.data" --head-out "$T/w2khead.obj"
+check printable_wrap_merge 0 '1 shell' -- "$HF" printable "$T/w2k.data" --method wrap --faces 30000 --head "$T/w2khead.obj" --merge-head -o "$T/wmerged.stl" --report "$T/wmerged.json"
+check printable_wrap_merge_counted 0 '"dropped_shells": [1-9][0-9]*' -- cat "$T/wmerged.json"
 check printable_wrap_merge_one_shell 0 'printable' -- "$HF" check --single-shell --no-self-intersections "$T/wmerged.stl"
 # Eq. 2 measures dis in metres: a file without a unit says what it assumed.
 check printable_assumed_unit 0 'takes them to be in cm' -- "$HF" printable "$T/c.tfx" --method chen --faces 5000 -o "$T/tfx.stl"

@@ -37,6 +37,7 @@
 //   remesh.defects_left {attempt, problems} attempt rejected (a finer one may follow)
 //   remesh.applied {attempt, edge, faces}  the remeshed surface was kept
 //   remesh.kept_original                   every attempt failed: the surface before remeshing
+//                                          (repaired as attempt 0 when it has defects)
 //   wrap.thin_retry {offset_mm, thin_fraction} wrap failed only thickness: run again thicker
 //   shells.dropped {count, faces, area_fraction} single_shell: shells other than the largest
 //                                          were dropped (area_fraction: of the whole surface)

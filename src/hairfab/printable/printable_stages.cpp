@@ -227,7 +227,14 @@ CheckedMesh repair_remeshed(CheckedMesh remeshed, int attempt, const PrintableOp
                           c.no_degenerate_faces && !c.self_intersecting_faces.empty() &&
                           c.self_intersecting_faces.size() < kMaxListedIntersectingFaces;
   if (folds_only) {
-    if (std::optional<TriMesh> fixed = remove_self_intersections_near(remeshed.mesh, c.self_intersecting_faces)) {
+    // Rounds on what is left, each over a wider neighbourhood (2, 4, 8
+    // rings): a fold across a thin lock often needs more than its own
+    // faces smoothed, and fixing one fold can leave a neighbour crossing.
+    CheckedMesh current{remeshed.mesh, c};
+    for (const int rings : {2, 4, 8}) {
+      std::optional<TriMesh> fixed =
+          remove_self_intersections_near(current.mesh, current.check.self_intersecting_faces, rings);
+      if (!fixed) break;
       PrintabilityReport fc = final_check(*fixed, options, mm_per_unit);
       if (fc.printable()) {
         r.run.add_event("remesh.folds_removed", {{"attempt", std::int64_t{attempt}},
@@ -237,6 +244,11 @@ CheckedMesh repair_remeshed(CheckedMesh remeshed, int attempt, const PrintableOp
       // Sound but too thin: the full repair cannot thicken it (on sparse
       // hair it cost 10-40 s per attempt for nothing); a finer attempt may.
       if (!has_remesh_defects(fc)) return {std::move(*fixed), std::move(fc)};
+      const bool still_folds_only = fc.closed && fc.edge_manifold && fc.vertex_manifold && fc.oriented &&
+                                    fc.no_degenerate_faces && !fc.self_intersecting_faces.empty() &&
+                                    fc.self_intersecting_faces.size() < kMaxListedIntersectingFaces;
+      if (!still_folds_only) break;
+      current = {std::move(*fixed), std::move(fc)};
     }
   }
   if (!full_repair) return remeshed;
@@ -289,7 +301,12 @@ RemeshResult remesh(TriMesh mesh, const PrintableOptions& options, double mm_per
                     {{"attempt", std::int64_t{attempt}}, {"problems", join_problems(result.check)}});
   }
   r.run.add_event("remesh.kept_original");
-  return {std::move(mesh), std::nullopt};
+  // The surface before remeshing may have its own defects (a union with
+  // the head can leave a degenerate face): repaired as attempt 0.
+  ScopedStage stage(&r.run, "remesh_check");
+  PrintabilityReport c = final_check(mesh, options, mm_per_unit);
+  CheckedMesh original = repair_remeshed({std::move(mesh), std::move(c)}, 0, options, mm_per_unit, r, true);
+  return {std::move(original.mesh), std::move(original.check)};
 }
 
 void direction_field(TriMesh& mesh, const Strands& used, const TriMesh* hair_surface, PrintableReport& r) {

@@ -105,9 +105,11 @@ struct RemeshResult {
 // Stage "remesh" (timed as "remesh" and "remesh_check" per attempt):
 // isotropic remeshing to remesh_edge_mm, or remeshing's edge length or face
 // count; a surface it breaks goes through repair_remeshed; when the result
-// fails the final check, a finer remeshing (edges x 0.8) is tried, and then
-// the surface is kept as it was (event remesh.kept_original). Without
-// options.remesh: `mesh` unchanged, no check.
+// fails the final check, the next edge length (x 0.97, x 1.03, x 0.8) is
+// tried, the full repair only on the last, and then the surface is kept as
+// it was (event remesh.kept_original), through repair_remeshed as attempt 0
+// when it has defects of its own. Without options.remesh: `mesh`
+// unchanged, no check.
 RemeshResult remesh(TriMesh mesh, const PrintableOptions& options, double mm_per_unit, PrintableReport& report);
 
 // Stage "direction_field": the direction field from the nearest strand

@@ -242,8 +242,13 @@ TEST(PrintableStages, RemeshKeepsTheSurfaceWhenEveryAttemptFails) {
   o.remeshing.target_faces = 100;
   PrintableReport r;
   const stage::RemeshResult out = stage::remesh(m, resolved(o), 50.0, r);
-  EXPECT_EQ(out.mesh.faces, m.faces);
-  EXPECT_FALSE(out.check.has_value());
+  // The surface before remeshing, through the full repair (attempt 0),
+  // with the check of what is returned.
+  ASSERT_TRUE(out.check.has_value());
+  EXPECT_EQ(out.check->printable(), stage::final_check(out.mesh, resolved(o), 50.0).printable());
+  const ReportEvent* repaired = r.run.find_event("remesh.repaired");
+  ASSERT_NE(repaired, nullptr);
+  EXPECT_EQ(repaired->number("attempt"), 0);
   // The target, two edge lengths within 3 % of it (faces within 10 % of
   // the request), then 20 % shorter edges.
   ASSERT_EQ(r.run.count_events("remesh.failed"), 4u);
@@ -254,7 +259,7 @@ TEST(PrintableStages, RemeshKeepsTheSurfaceWhenEveryAttemptFails) {
     EXPECT_NEAR(r.run.events[k].number("edge"), scales[k] * first, 1e-12);
   }
   EXPECT_TRUE(r.run.has_event("remesh.kept_original"));
-  EXPECT_EQ(r.run.events.back().code, "remesh.kept_original");
+  EXPECT_EQ(r.run.events[4].code, "remesh.kept_original");
 }
 
 TEST(PrintableStages, DirectionFieldFollowsTheStrandsAndMasksTheHead) {
