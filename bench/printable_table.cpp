@@ -16,7 +16,9 @@
 // reverse mean no worse than both strong baselines, direction >= 0.9.
 // Prints Markdown; `--json FILE` also writes the raw rows.
 //
-//   build/bench/printable_table [--quick] [--only NAME[,NAME]] [--json rows.json] > table.md
+//   build/bench/printable_table [--quick] [--only CONFIG[,...]] [--inputs NAME[,...]]
+//                               [--shard K/N] [--json rows.json] > table.md
+//   build/bench/printable_table --from-json rows0.json,rows1.json > table.md
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
@@ -113,11 +115,11 @@ std::vector<Config> configs() {
     const std::string suffix = strong ? "-strong" : "-paper";
     o = {};
     o.method = PrintableMethod::kVoxel;
-    o.voxel.diagonal_divisions = divisions;
+    o.voxel.grid.diagonal_divisions = divisions;
     c.push_back({"voxel" + suffix, o, strong, !strong});
     o = {};
     o.method = PrintableMethod::kSdf;
-    o.sdf.diagonal_divisions = divisions;
+    o.sdf.grid.diagonal_divisions = divisions;
     c.push_back({"sdf" + suffix, o, strong, !strong});
   }
   return c;
@@ -147,11 +149,14 @@ Row row_of(const nlohmann::ordered_json& j) {
 }
 
 // Runs every config on the inputs of this shard (index % shards == shard).
-nlohmann::ordered_json run_rows(const std::vector<Config>& run, bool quick, int shard, int shards) {
+// `names`: ",a,b," or empty for every input.
+nlohmann::ordered_json run_rows(const std::vector<Config>& run, bool quick, int shard, int shards,
+                                const std::string& names) {
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();
   const std::vector<Input> all = inputs(quick);
   for (std::size_t k = 0; k < all.size(); ++k) {
     if (int(k % std::size_t(shards)) != shard) continue;
+    if (!names.empty() && names.find("," + all[k].name + ",") == std::string::npos) continue;
     const Input& input = all[k];
     const Strands filtered = chen_filter_strands(input.strands, ChenOptions{});
     for (const Config& config : run) {
@@ -277,18 +282,21 @@ void print_table(const nlohmann::ordered_json& rows, const std::vector<Config>& 
 int main(int argc, char** argv) {
   bool quick = false;
   int shard = 0, shards = 1;
-  std::string json_path, only, from_json;
+  std::string json_path, only, from_json, names;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--quick")) quick = true;
     else if (!std::strcmp(argv[i], "--json") && i + 1 < argc) json_path = argv[++i];
     else if (!std::strcmp(argv[i], "--only") && i + 1 < argc) only = std::string(",") + argv[++i] + ",";
     else if (!std::strcmp(argv[i], "--from-json") && i + 1 < argc) from_json = argv[++i];
+    else if (!std::strcmp(argv[i], "--inputs") && i + 1 < argc) names = std::string(",") + argv[++i] + ",";
     else if (!std::strcmp(argv[i], "--shard") && i + 1 < argc &&
              std::sscanf(argv[++i], "%d/%d", &shard, &shards) == 2 && shards > 0 && shard >= 0 && shard < shards) {
     } else {
       std::fprintf(stderr,
-                   "usage: printable_table [--quick] [--only CONFIG[,CONFIG]] [--shard K/N] [--json FILE]\n"
-                   "       printable_table --from-json FILE[,FILE...]   (the table of saved rows)\n");
+                   "usage: printable_table [--quick] [--only CONFIG[,...]] [--inputs NAME[,...]] [--shard K/N] [--json FILE]\n"
+                   "       printable_table --from-json FILE[,FILE...]   (the table of saved rows; a later\n"
+                   "                                                    row replaces an earlier one of the\n"
+                   "                                                    same input and method)\n");
       return 2;
     }
   }
@@ -308,7 +316,16 @@ int main(int argc, char** argv) {
       for (auto& row : nlohmann::ordered_json::parse(in)) rows.push_back(std::move(row));
     }
   } else {
-    rows = run_rows(run, quick, shard, shards);
+    rows = run_rows(run, quick, shard, shards, names);
+  }
+  // The last row of each input and method (a rerun replaces a row).
+  {
+    std::map<std::pair<std::string, std::string>, std::size_t> last;
+    for (std::size_t i = 0; i < rows.size(); ++i) last[{rows[i]["input"], rows[i]["method"]}] = i;
+    nlohmann::ordered_json kept = nlohmann::ordered_json::array();
+    for (std::size_t i = 0; i < rows.size(); ++i)
+      if (last[{rows[i]["input"], rows[i]["method"]}] == i) kept.push_back(rows[i]);
+    rows = std::move(kept);
   }
   std::stable_sort(rows.begin(), rows.end(),
                    [](const auto& a, const auto& b) { return a.value("index", 0) < b.value("index", 0); });

@@ -34,7 +34,7 @@ void bind_pipelines(py::module_& m) {
       },
       py::arg("strands"), py::arg("head") = py::none(),
       "Strands (+ head mesh in the same frame) -> (closed 2-manifold printable TriMesh with a direction "
-      "field, report dict) (Chen et al.; printable/make_printable.h). Options: hairfab.options('printable'). "
+      "field, report dict) (alpha wrap by default, Chen et al. with method='chen'; printable/make_printable.h). Options: hairfab.options('printable'). "
       "Raises NotPrintableError (with .report) when the output fails the check even after repair.");
 
   register_options("check", {option_group<PrintabilityOptions>()});

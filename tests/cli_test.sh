@@ -115,7 +115,7 @@ check pr_gen 0 'wrote' -- "$HF" generate --style wavy --count 600 --points 32 -o
 for m in chen wrap voxel sdf; do
   # The paper-like sdf resolution: at the strong default this sparse
   # hairstyle becomes thin tubes whose remeshing fails twice (~70 s).
-  extra=(); [ $m = sdf ] && extra=(--set sdf.diagonal_divisions=100)
+  extra=(); [ $m = sdf ] && extra=(--set sdf.grid.diagonal_divisions=100)
   check "printable_$m" 0 'printable' -- "$HF" printable "$T/p.data" --method $m "${extra[@]}" --faces 20000 -o "$T/p_$m.stl" --report "$T/p_$m.json" --dir
   check "printable_${m}_check" 0 'printable' -- "$HF" check "$T/p_$m.stl" --height 200mm
   check "printable_${m}_report" 0 '"std_distance"' -- cat "$T/p_$m.json"

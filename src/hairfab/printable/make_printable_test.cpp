@@ -32,7 +32,7 @@ PrintableOptions fast_options(PrintableMethod method) {
   // sparse 600-strand hairstyle becomes thin tubes that remeshing to 20k
   // faces folds, and both remeshing attempts fail (~70 s, then the
   // unremeshed surface).
-  o.sdf.diagonal_divisions = 100;
+  o.sdf.grid.diagonal_divisions = 100;
   return o;
 }
 

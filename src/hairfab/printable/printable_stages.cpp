@@ -46,6 +46,13 @@ bool has_remesh_defects(const PrintabilityReport& c) {
 
 std::int64_t count(std::size_t n) { return static_cast<std::int64_t>(n); }
 
+// Closed, manifold and oriented, and only some (listed) faces cross: the
+// remesher folded a thin part.
+bool only_folds(const PrintabilityReport& c) {
+  return c.closed && c.edge_manifold && c.vertex_manifold && c.oriented && c.no_degenerate_faces &&
+         !c.self_intersecting_faces.empty() && c.self_intersecting_faces.size() < kMaxListedIntersectingFaces;
+}
+
 }  // namespace
 
 PrintableOptions resolve_options(const PrintableOptions& options) {
@@ -223,10 +230,7 @@ CheckedMesh repair_remeshed(CheckedMesh remeshed, int attempt, const PrintableOp
   if (!has_remesh_defects(c)) return remeshed;
   // Folds only (the remesher keeps the surface closed and manifold): the
   // local fix first, the full repair when that is not enough.
-  const bool folds_only = c.closed && c.edge_manifold && c.vertex_manifold && c.oriented &&
-                          c.no_degenerate_faces && !c.self_intersecting_faces.empty() &&
-                          c.self_intersecting_faces.size() < kMaxListedIntersectingFaces;
-  if (folds_only) {
+  if (only_folds(c)) {
     // Rounds on what is left, each over a wider neighbourhood (2, 4, 8
     // rings): a fold across a thin lock often needs more than its own
     // faces smoothed, and fixing one fold can leave a neighbour crossing.
@@ -244,10 +248,7 @@ CheckedMesh repair_remeshed(CheckedMesh remeshed, int attempt, const PrintableOp
       // Sound but too thin: the full repair cannot thicken it (on sparse
       // hair it cost 10-40 s per attempt for nothing); a finer attempt may.
       if (!has_remesh_defects(fc)) return {std::move(*fixed), std::move(fc)};
-      const bool still_folds_only = fc.closed && fc.edge_manifold && fc.vertex_manifold && fc.oriented &&
-                                    fc.no_degenerate_faces && !fc.self_intersecting_faces.empty() &&
-                                    fc.self_intersecting_faces.size() < kMaxListedIntersectingFaces;
-      if (!still_folds_only) break;
+      if (!only_folds(fc)) break;
       current = {std::move(*fixed), std::move(fc)};
     }
   }

@@ -81,7 +81,7 @@ void SdfOptions::validate(const std::string& path) const {
 TriMesh sdf_baseline(const Strands& strands, const SdfOptions& options) {
   options.validate();
   const double kernel_voxels = options.kernel_radius_spacings * options.sample_spacing_voxels;
-  const double dx = detail::checked_voxel_size(strands, options.voxel_size, options.diagonal_divisions,
+  const double dx = detail::checked_voxel_size(strands, options.grid,
                                                kernel_voxels + 2.0, "sdf baseline");
   const double kernel_radius = kernel_voxels * dx;
   const std::vector<Vec3f> particles =

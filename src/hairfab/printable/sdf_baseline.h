@@ -24,15 +24,13 @@
 
 #include "hairfab/core/strands.h"
 #include "hairfab/core/trimesh.h"
+#include "hairfab/printable/voxel_baseline.h"
 #include "hairfab/util/fields.h"
 
 namespace hairfab {
 
 struct SdfOptions {
-  // Voxel edge in strand units; 0 = auto (bounding-box diagonal /
-  // diagonal_divisions).
-  double voxel_size = 0.0;
-  double diagonal_divisions = 200.0;  // strong; 100 = paper-like
+  VoxelGridOptions grid;
   // Particle spacing along strands, in voxels.
   double sample_spacing_voxels = 1.0;
   // Kernel radius R in particle spacings (Zhu & Bridson: about 2).
@@ -42,11 +40,7 @@ struct SdfOptions {
 
   template <class Self, class V>
   static void fields(Self& s, V& v) {
-    v("voxel_size", s.voxel_size,
-      {.min = 0, .help = "voxel edge in strand units (0 = bounding-box diagonal / diagonal_divisions)"});
-    v("diagonal_divisions", s.diagonal_divisions,
-      {.min = 10, .max = 2000, .help = "auto voxel = bounding-box diagonal / this (200 strong, 100 paper-like)",
-       .ref = "not in the papers"});
+    v("grid", s.grid);
     v("sample_spacing_voxels", s.sample_spacing_voxels,
       {.min = 0.25, .max = 100, .help = "particle spacing along strands in voxels"});
     v("kernel_radius_spacings", s.kernel_radius_spacings,

@@ -38,7 +38,7 @@ Strands parallel_strands(int count, float gap) {
 TEST(SdfBaselineTest, OutputIsClosedManifoldAndEnclosesEveryStrand) {
   const Strands& s = small_hairstyle();
   SdfOptions o;
-  o.voxel_size = 0.15;  // cm
+  o.grid.voxel_size = 0.15;  // cm
   const TriMesh m = sdf_baseline(s, o);
   EXPECT_EQ(m.unit, s.unit);
   EXPECT_TRUE(testing::closed_oriented_2_manifold(m));
@@ -55,7 +55,7 @@ TEST(SdfBaselineTest, LoneStrandIsATubeOfTheParticleRadius) {
   // phi = |x - x_bar| - r with x_bar on the axis (symmetric neighbours):
   // away from the ends, the surface is at r from the strand.
   SdfOptions o;
-  o.voxel_size = 1.0;
+  o.grid.voxel_size = 1.0;
   o.kernel_radius_spacings = 4.0;
   o.particle_radius_voxels = 2.0;
   const TriMesh m = sdf_baseline(parallel_strands(1, 0.f), o);
@@ -72,7 +72,7 @@ TEST(SdfBaselineTest, StrandsCloserThanTheKernelFuse) {
   // x_bar lies between them and the gap fills (on the voxels between them
   // phi < 0); 6 apart (> 2 R) they stay two tubes.
   SdfOptions o;
-  o.voxel_size = 1.0;
+  o.grid.voxel_size = 1.0;
   const TriMesh near = sdf_baseline(parallel_strands(2, 2.5f), o);
   const TriMesh far = sdf_baseline(parallel_strands(2, 6.f), o);
   EXPECT_EQ(check_printability(near).shells, 1u);
@@ -82,9 +82,9 @@ TEST(SdfBaselineTest, StrandsCloserThanTheKernelFuse) {
 TEST(SdfBaselineTest, VoxelSizeSetsTheResolution) {
   const Strands& s = small_hairstyle();
   SdfOptions coarse;
-  coarse.voxel_size = 0.3;
+  coarse.grid.voxel_size = 0.3;
   SdfOptions fine = coarse;
-  fine.voxel_size = 0.15;
+  fine.grid.voxel_size = 0.15;
   // The spheres scale with the voxel, so the finer grid also gives a thinner
   // shape: more faces and less volume.
   const TriMesh a = sdf_baseline(s, coarse);
@@ -97,7 +97,7 @@ TEST(SdfBaselineTest, BadOptionsAreInvalidArgument) {
   const Strands s = testing::make_helix_strands(10, 16);
   auto run = [&](SdfOptions o) { sdf_baseline(s, o); };
   SdfOptions o;
-  o.voxel_size = -0.1;
+  o.grid.voxel_size = -0.1;
   EXPECT_THROW(run(o), InvalidArgument);
   o = {};
   o.particle_radius_voxels = 2.0;  // = R: phi < 0 up to the kernel's edge
@@ -109,14 +109,14 @@ TEST(SdfBaselineTest, BadOptionsAreInvalidArgument) {
   o.kernel_radius_spacings = std::nan("");
   EXPECT_THROW(run(o), InvalidArgument);
   o = {};
-  o.diagonal_divisions = 5;
+  o.grid.diagonal_divisions = 5;
   EXPECT_THROW(run(o), InvalidArgument);
 }
 
 TEST(SdfBaselineTest, AbsurdGridsAndBadStrandsAreInvalidData) {
   const Strands s = testing::make_helix_strands(10, 16);
   SdfOptions o;
-  o.voxel_size = 1e-6;
+  o.grid.voxel_size = 1e-6;
   EXPECT_THROW(sdf_baseline(s, o), InvalidData);
   EXPECT_THROW(sdf_baseline(Strands{}), InvalidData);
   Strands nan = s;

@@ -120,8 +120,8 @@ std::vector<Vec3f> strand_samples(const Strands& strands, double spacing, const 
   return out;
 }
 
-double checked_voxel_size(const Strands& strands, double voxel_size, double divisions,
-                          double pad_voxels, const char* what) {
+double checked_voxel_size(const Strands& strands, const VoxelGridOptions& grid, double pad_voxels,
+                          const char* what) {
   if (strands.empty()) throw InvalidData(std::string(what) + ": no strands");
   strands.validate();  // NaN / Inf points, empty strands, broken offsets
   if (strands.num_points() == 0) throw InvalidData(std::string(what) + ": strands have no points");
@@ -131,12 +131,12 @@ double checked_voxel_size(const Strands& strands, double voxel_size, double divi
     hi = hi.cwiseMax(p.cast<double>());
   }
   const double diag = (hi - lo).norm();
-  double dx = voxel_size;
+  double dx = grid.voxel_size;
   if (!(dx > 0.0)) {
     if (!(diag > 0.0))
       throw InvalidData(std::string(what) +
-                        ": the strands' bounding box is a point; give voxel_size explicitly");
-    dx = diag / divisions;
+                        ": the strands' bounding box is a point; give grid.voxel_size explicitly");
+    dx = diag / grid.diagonal_divisions;
   }
   double voxels = 1.0;
   for (int a = 0; a < 3; ++a) voxels *= (hi[a] - lo[a]) / dx + 2.0 * pad_voxels + 1.0;
@@ -144,7 +144,7 @@ double checked_voxel_size(const Strands& strands, double voxel_size, double divi
   if (!(voxels <= kMaxGridVoxels) || !(far < 1e9))
     throw InvalidData(std::string(what) + ": voxel size " + std::to_string(dx) +
                       " gives a grid of " + std::to_string(voxels) + " voxels (at most 2^30); " +
-                      "raise voxel_size");
+                      "raise grid.voxel_size");
   return dx;
 }
 
@@ -208,7 +208,7 @@ TriMesh voxel_baseline(const Strands& strands, const VoxelOptions& options) {
   // Band: the blur's reach beyond the (shifted) surface, and a voxel more
   // for the iso-crossing.
   const int band = support + 2 + int(std::ceil(std::abs(options.level_voxels)));
-  const double dx = detail::checked_voxel_size(strands, options.voxel_size, options.diagonal_divisions,
+  const double dx = detail::checked_voxel_size(strands, options.grid,
                                                options.strand_radius_voxels + band + 1, "voxel baseline");
   init_openvdb();
 

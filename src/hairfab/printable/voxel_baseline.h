@@ -24,11 +24,25 @@
 
 namespace hairfab {
 
-struct VoxelOptions {
+// The grid of the voxel and sdf baselines.
+struct VoxelGridOptions {
   // Voxel edge in strand units; 0 = auto (bounding-box diagonal /
   // diagonal_divisions).
   double voxel_size = 0.0;
   double diagonal_divisions = 200.0;  // strong; 100 = paper-like
+
+  template <class Self, class V>
+  static void fields(Self& s, V& v) {
+    v("voxel_size", s.voxel_size,
+      {.min = 0, .help = "voxel edge in strand units (0 = bounding-box diagonal / diagonal_divisions)"});
+    v("diagonal_divisions", s.diagonal_divisions,
+      {.min = 10, .max = 2000, .help = "auto voxel = bounding-box diagonal / this (200 strong, 100 paper-like)",
+       .ref = "not in the papers: 100 gives Fig. 9's coarse look"});
+  }
+};
+
+struct VoxelOptions {
+  VoxelGridOptions grid;
   // Radius of the tubes whose signed distance is blurred, in voxels. The
   // blur raises the field over a lone tube by ~sigma sqrt(pi / 2) at its
   // axis, so tubes thinner than ~1.25 sigma vanish: a radius of sigma keeps
@@ -43,11 +57,7 @@ struct VoxelOptions {
 
   template <class Self, class V>
   static void fields(Self& s, V& v) {
-    v("voxel_size", s.voxel_size,
-      {.min = 0, .help = "voxel edge in strand units (0 = bounding-box diagonal / diagonal_divisions)"});
-    v("diagonal_divisions", s.diagonal_divisions,
-      {.min = 10, .max = 2000, .help = "auto voxel = bounding-box diagonal / this (200 strong, 100 paper-like)",
-       .ref = "not in the papers: 100 gives Fig. 9b's coarse look"});
+    v("grid", s.grid);
     v("strand_radius_voxels", s.strand_radius_voxels,
       {.min = 1.5, .max = 100, .help = "radius of the strand tubes of the distance field, voxels (OpenVDB: >= 1.5)"});
     v("blur_sigma_voxels", s.blur_sigma_voxels,
@@ -73,14 +83,14 @@ namespace detail {
 // coordinates in range and run times finite.
 inline constexpr double kMaxGridVoxels = 1073741824.0;  // 2^30
 
-// The voxel size in force: `voxel_size` when > 0, else the bounding-box
-// diagonal / divisions. Validates the strands (InvalidData: none, NaN, empty
+// The voxel size in force: grid.voxel_size when > 0, else the bounding-box
+// diagonal / grid.diagonal_divisions. Validates the strands (InvalidData: none, NaN, empty
 // strands, a zero-extent box with auto voxel size) and checks that the
 // bounding box grown by pad_voxels on every side holds at most
 // kMaxGridVoxels voxels (InvalidData naming `what` otherwise), before
 // anything is allocated.
-double checked_voxel_size(const Strands& strands, double voxel_size, double divisions,
-                          double pad_voxels, const char* what);
+double checked_voxel_size(const Strands& strands, const VoxelGridOptions& grid, double pad_voxels,
+                          const char* what);
 
 // Points every `spacing` (at most) along every strand, its points included.
 // Throws InvalidData naming `what` beyond 1e8 samples (before allocating).

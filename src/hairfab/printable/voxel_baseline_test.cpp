@@ -35,7 +35,7 @@ double inside_fraction(const TriMesh& mesh, const Strands& s) {
 TEST(VoxelBaselineTest, OutputIsClosedManifoldAndEnclosesTheHair) {
   const Strands& s = dense_hairstyle();
   VoxelOptions o;
-  o.voxel_size = 0.25;  // cm: 2.5 mm voxels on a ~20 cm hairstyle
+  o.grid.voxel_size = 0.25;  // cm: 2.5 mm voxels on a ~20 cm hairstyle
   const TriMesh m = voxel_baseline(s, o);
   EXPECT_EQ(m.unit, s.unit);
   EXPECT_TRUE(testing::closed_oriented_2_manifold(m));
@@ -46,9 +46,9 @@ TEST(VoxelBaselineTest, OutputIsClosedManifoldAndEnclosesTheHair) {
 TEST(VoxelBaselineTest, VoxelSizeSetsTheResolution) {
   const Strands& s = dense_hairstyle();
   VoxelOptions coarse;
-  coarse.voxel_size = 0.4;
+  coarse.grid.voxel_size = 0.4;
   VoxelOptions fine = coarse;
-  fine.voxel_size = 0.2;
+  fine.grid.voxel_size = 0.2;
   const TriMesh a = voxel_baseline(s, coarse);
   const TriMesh b = voxel_baseline(s, fine);
   // Face count grows like 1 / voxel^2 (a factor ~4 here).
@@ -62,7 +62,7 @@ TEST(VoxelBaselineTest, VoxelSizeSetsTheResolution) {
 TEST(VoxelBaselineTest, HigherLevelGivesALargerVolume) {
   const Strands& s = dense_hairstyle();
   VoxelOptions o;
-  o.voxel_size = 0.4;
+  o.grid.voxel_size = 0.4;
   const double tight = voxel_baseline(s, o).signed_volume();
   o.level_voxels = 1.0;
   const double loose = voxel_baseline(s, o).signed_volume();
@@ -81,7 +81,7 @@ TEST(VoxelBaselineTest, BlurredDistanceKeepsAThickTubeAndErodesAThinOne) {
   for (int k = 0; k <= 40; ++k) pts.emplace_back(0.f, float(k), 0.f);
   s.add_strand(pts);
   VoxelOptions o;
-  o.voxel_size = 1.0;
+  o.grid.voxel_size = 1.0;
   o.strand_radius_voxels = 4.0;
   o.blur_sigma_voxels = 0.3;
   auto mean_radius = [](const TriMesh& m) {
@@ -105,10 +105,10 @@ TEST(VoxelBaselineTest, BadOptionsAreInvalidArgument) {
   const Strands s = testing::make_helix_strands(20, 16);
   auto run = [&](VoxelOptions o) { voxel_baseline(s, o); };
   VoxelOptions o;
-  o.voxel_size = -1;
+  o.grid.voxel_size = -1;
   EXPECT_THROW(run(o), InvalidArgument);
   o = {};
-  o.voxel_size = std::nan("");
+  o.grid.voxel_size = std::nan("");
   EXPECT_THROW(run(o), InvalidArgument);
   o = {};
   o.blur_sigma_voxels = 0;
@@ -120,14 +120,14 @@ TEST(VoxelBaselineTest, BadOptionsAreInvalidArgument) {
   o.level_voxels = std::nan("");
   EXPECT_THROW(run(o), InvalidArgument);
   o = {};
-  o.diagonal_divisions = 1e6;
+  o.grid.diagonal_divisions = 1e6;
   EXPECT_THROW(run(o), InvalidArgument);
 }
 
 TEST(VoxelBaselineTest, AbsurdGridsAndBadStrandsAreInvalidData) {
   const Strands s = testing::make_helix_strands(20, 16);
   VoxelOptions o;
-  o.voxel_size = 1e-6;  // (2 / 1e-6)^3 voxels: refused before allocating
+  o.grid.voxel_size = 1e-6;  // (2 / 1e-6)^3 voxels: refused before allocating
   EXPECT_THROW(voxel_baseline(s, o), InvalidData);
   EXPECT_THROW(voxel_baseline(Strands{}), InvalidData);
   Strands nan = s;
