@@ -31,16 +31,25 @@ TriMesh run_stages(const Strands& strands, const TriMesh* head, const PrintableO
   const Timer total;
   r.options = options;
   const Strands used = stage::prepare_input(strands, head, options, r);
-  const TriMesh reconstructed = stage::reconstruct(used, head, options, r);
-  TriMesh mesh = stage::rewrap(reconstructed, stage::repair(reconstructed, options, r), options, r);
+  TriMesh mesh;
   // The hair's own surface, kept to tell hair from head after the union.
   std::optional<TriMesh> hair_surface;
-  if (options.merge_head) {
-    hair_surface = mesh;
-    mesh = stage::merge_head(*hair_surface, *head, r);
+  for (int join = 0;; ++join) {
+    const TriMesh reconstructed = stage::reconstruct(used, head, r.options, r);
+    mesh = stage::rewrap(reconstructed, stage::repair(reconstructed, r.options, r), r.options, r);
+    if (options.merge_head) {
+      hair_surface = mesh;
+      mesh = stage::merge_head(*hair_surface, *head, r);
+    }
+    if (!options.single_shell) break;
+    // One solid: pieces apart from the largest shell are joined to it by a
+    // wrap with a larger alpha (gaps up to alpha are bridged) while they
+    // hold more than kMaxDroppedArea of the surface, then dropped.
+    const double apart = stage::area_outside_largest_shell(mesh);
+    if (!(apart > stage::kMaxDroppedArea) || !stage::join_retry(r.options, apart, join, r)) break;
   }
   if (options.single_shell) mesh = stage::keep_largest_shell(std::move(mesh), r);
-  stage::RemeshResult remeshed = stage::remesh(std::move(mesh), options, r.mm_per_unit, r);
+  stage::RemeshResult remeshed = stage::remesh(std::move(mesh), r.options, r.mm_per_unit, r);
   mesh = std::move(remeshed.mesh);
   stage::direction_field(mesh, used, hair_surface ? &*hair_surface : nullptr, r);
   mesh.unit = strands.unit;
@@ -74,7 +83,7 @@ TriMesh make_printable(const Strands& strands, const TriMesh* head, const Printa
       return mesh;
     } catch (const NotPrintableError&) {
       const std::optional<PrintableOptions> thicker =
-          retry < int(std::size(kRunPrefixes)) ? printable_stages::thin_retry_options(current, r) : std::nullopt;
+          retry < int(std::size(kRunPrefixes)) ? printable_stages::thin_retry_options(r.options, r) : std::nullopt;
       if (!thicker) {
         r.total_seconds += earlier_seconds;
         throw;

@@ -39,6 +39,9 @@
 //   remesh.kept_original                   every attempt failed: the surface before remeshing
 //                                          (repaired as attempt 0 when it has defects)
 //   wrap.thin_retry {offset_mm, thin_fraction} wrap failed only thickness: run again thicker
+//   wrap.join_retry {alpha_mm, area_apart} single_shell: pieces apart from the largest shell
+//                                          hold > 1 % of the surface: wrapped again with 2x alpha
+//                                          (up to 3 times) to join them before any is dropped
 //   shells.dropped {count, faces, area_fraction} single_shell: shells other than the largest
 //                                          were dropped (area_fraction: of the whole surface)
 // Counters: remesh_attempts, output_faces, output_vertices, dropped_shells. Metrics (with

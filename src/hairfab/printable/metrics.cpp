@@ -86,8 +86,12 @@ FidelityMetrics measure_fidelity(const TriMesh& mesh, const Strands& strands,
     const Face& f = mesh.faces[c.face];
     const Vec3f w = barycentric(c.point, mesh.positions[f[0]], mesh.positions[f[1]],
                                 mesh.positions[f[2]]);
-    const Vec3f d = w[0] * mesh.directions[f[0]] + w[1] * mesh.directions[f[1]] +
-                    w[2] * mesh.directions[f[2]];
+    // The field is a line field (|cos| below): corner directions are
+    // sign-aligned with the first before they are interpolated, or two
+    // opposite ones would cancel.
+    const Vec3f& d0 = mesh.directions[f[0]];
+    auto aligned = [&](const Vec3f& d) { return d.dot(d0) < 0.f ? Vec3f(-d) : d; };
+    const Vec3f d = w[0] * d0 + w[1] * aligned(mesh.directions[f[1]]) + w[2] * aligned(mesh.directions[f[2]]);
     if (d.norm() > 0) agreement[k] = std::abs(d.normalized().dot(tangents[i]));
   });
   std::vector<double> reverse(mesh.num_vertices());

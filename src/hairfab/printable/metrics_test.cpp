@@ -94,6 +94,11 @@ TEST(Fidelity, DirectionAgreementFollowsTheField) {
   // The embedded field takes the strands' own tangents.
   embed_direction_field(box, s);
   EXPECT_GT(measure_fidelity(box, s).direction_agreement, 0.99);
+  // A line field: corners of opposite sign (strands running either way)
+  // agree as well as corners of one sign; unaligned interpolation would
+  // cancel them.
+  for (std::size_t v = 0; v < box.num_vertices(); ++v) box.directions[v] = Vec3f(v % 2 ? 1.f : -1.f, 0, 0);
+  EXPECT_NEAR(measure_fidelity(box, s).direction_agreement, 1.0, 1e-5);
 }
 
 TEST(Fidelity, BadInputIsRefused) {

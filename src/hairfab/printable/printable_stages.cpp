@@ -181,16 +181,53 @@ TriMesh merge_head(const TriMesh& hair, const TriMesh& head, PrintableReport& r)
   return mesh_union(hair, head);
 }
 
+namespace {
+
+// Each face's shell, each shell's area, and the largest shell.
+struct Shells {
+  std::size_t count = 0;
+  std::vector<std::uint32_t> of_face;
+  std::vector<double> area;
+  std::uint32_t largest = 0;
+  double total = 0;
+};
+
+Shells shells_of(const TriMesh& mesh) {
+  Shells s;
+  s.of_face = MeshTopology(mesh).face_components(&s.count);
+  s.area.assign(s.count, 0.0);
+  for (std::size_t f = 0; f < mesh.num_faces(); ++f)
+    s.area[s.of_face[f]] += 0.5 * double(mesh.face_normal(f).norm());
+  if (s.count > 0)
+    s.largest = std::uint32_t(std::max_element(s.area.begin(), s.area.end()) - s.area.begin());
+  for (double a : s.area) s.total += a;
+  return s;
+}
+
+}  // namespace
+
+double area_outside_largest_shell(const TriMesh& mesh) {
+  const Shells s = shells_of(mesh);
+  return s.count > 1 && s.total > 0 ? 1.0 - s.area[s.largest] / s.total : 0.0;
+}
+
+bool join_retry(PrintableOptions& options, double area_apart, int tries_so_far, PrintableReport& r) {
+  if (options.method != PrintableMethod::kWrap || tries_so_far >= kMaxJoinRetries) return false;
+  options.wrap.alpha_mm *= 2;
+  r.options = options;
+  r.run.add_event("wrap.join_retry", {{"alpha_mm", options.wrap.alpha_mm}, {"area_apart", area_apart}});
+  return true;
+}
+
 TriMesh keep_largest_shell(TriMesh mesh, PrintableReport& r) {
-  std::size_t shells = 0;
-  const std::vector<std::uint32_t> shell = MeshTopology(mesh).face_components(&shells);
+  const Shells s = shells_of(mesh);
+  const std::size_t shells = s.count;
+  const std::vector<std::uint32_t>& shell = s.of_face;
+  const std::vector<double>& area = s.area;
+  const std::uint32_t keep = s.largest;
+  const double total = s.total;
   r.run.set_counter("dropped_shells", 0);
   if (shells <= 1) return mesh;
-  std::vector<double> area(shells, 0.0);
-  for (std::size_t f = 0; f < mesh.num_faces(); ++f) area[shell[f]] += 0.5 * double(mesh.face_normal(f).norm());
-  const std::uint32_t keep = std::uint32_t(std::max_element(area.begin(), area.end()) - area.begin());
-  double total = 0;
-  for (double a : area) total += a;
   // The kept faces, on their own vertices (in the old order).
   std::vector<std::uint32_t> remap(mesh.num_vertices(), std::uint32_t(-1));
   TriMesh kept;

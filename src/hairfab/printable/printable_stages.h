@@ -68,6 +68,21 @@ TriMesh rewrap(const TriMesh& reconstructed, TriMesh repaired, const PrintableOp
 // Stage "merge_head": the union of the hair surface and the (closed) head.
 TriMesh merge_head(const TriMesh& hair, const TriMesh& head, PrintableReport& report);
 
+// The fraction of the surface's area outside its largest shell (0 for one
+// shell).
+double area_outside_largest_shell(const TriMesh& mesh);
+
+// Pieces apart from the largest shell that hold more than this fraction of
+// the surface are worth a join_retry before they are dropped.
+inline constexpr double kMaxDroppedArea = 0.01;
+
+// single_shell with method wrap: the options of the next try to join the
+// pieces (alpha x 2, at most kMaxJoinRetries times), with a
+// wrap.join_retry {alpha_mm, area_apart} event; false (options untouched)
+// for other methods or when the tries are spent.
+inline constexpr int kMaxJoinRetries = 3;
+bool join_retry(PrintableOptions& options, double area_apart, int tries_so_far, PrintableReport& report);
+
 // single_shell: the largest shell (by area) alone; the others (floating
 // flyaway pieces, or hair apart from the head after merge_head) are
 // dropped, with a shells.dropped event and the dropped_shells counter.

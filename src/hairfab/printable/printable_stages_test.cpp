@@ -157,6 +157,23 @@ TEST(PrintableStages, KeepLargestShellDropsFloatingPiecesAndCountsThem) {
   EXPECT_TRUE(stage::final_check(m, o, 1.0).printable());
 }
 
+TEST(PrintableStages, JoinRetryDoublesTheWrapAlphaAFewTimes) {
+  TriMesh m = testing::make_icosphere(1.f, 3);
+  EXPECT_DOUBLE_EQ(stage::area_outside_largest_shell(m), 0.0);
+  m.append(translated(testing::make_icosphere(0.5f, 3), Vec3f(3, 0, 0)));
+  EXPECT_NEAR(stage::area_outside_largest_shell(m), 0.25 / 1.25, 1e-3);
+  PrintableOptions o;  // wrap
+  PrintableReport r;
+  for (int k = 0; k < stage::kMaxJoinRetries; ++k) ASSERT_TRUE(stage::join_retry(o, 0.2, k, r));
+  EXPECT_DOUBLE_EQ(o.wrap.alpha_mm, 3.0 * 8);
+  EXPECT_DOUBLE_EQ(r.options.wrap.alpha_mm, 24.0);
+  EXPECT_EQ(r.run.count_events("wrap.join_retry"), 3u);
+  EXPECT_DOUBLE_EQ(r.run.find_event("wrap.join_retry")->number("alpha_mm"), 6.0);
+  EXPECT_FALSE(stage::join_retry(o, 0.2, stage::kMaxJoinRetries, r));
+  o.method = PrintableMethod::kChen;  // only the wrap joins
+  EXPECT_FALSE(stage::join_retry(o, 0.2, 0, r));
+}
+
 TEST(PrintableStages, FinalCheckMeasuresThicknessAtPrintSize) {
   const TriMesh sphere = testing::make_icosphere(1.f, 2);  // 2 units high
   PrintableOptions o;
