@@ -111,8 +111,9 @@ struct PrintableOptions {
   // Union of hair and head into one solid (needs a closed head mesh).
   bool merge_head = false;
   // One solid: shells other than the largest (a flyaway lock that floats
-  // apart from the rest falls off the print) are dropped before remeshing
-  // and counted, and the final check fails a mesh of several shells.
+  // apart from the rest falls off the print) are joined to it (wrap: a
+  // larger alpha, wrap.join_retry) or dropped before remeshing and counted,
+  // and the final check fails a mesh of several shells.
   bool single_shell = true;
   // Compute FidelityMetrics against the input strands.
   bool measure = true;
@@ -147,7 +148,8 @@ struct PrintableOptions {
       {.help = "wrap: wrap again with a 1.5x offset (up to twice) when only the thickness check fails"});
     v("merge_head", s.merge_head, {.help = "unite hair and (closed) head into one solid", .flag = "merge-head"});
     v("single_shell", s.single_shell,
-      {.help = "one solid: drop shells other than the largest (floating flyaways) and require one shell",
+      {.help = "one solid: floating pieces are joined (wrap) or dropped and one shell is required "
+               "(--multiple-shells: keep every shell)",
        .flag = "multiple-shells"});
     v("measure", s.measure, {.help = "compute the fidelity metrics against the strands"});
     v("fidelity", s.fidelity);

@@ -18,7 +18,6 @@ namespace hairfab::printable_stages {
 
 namespace {
 
-// The remeshing's retry with shorter edges (20% shorter: ~1.56x the faces).
 // Edge-length scales of the remeshing attempts: the target, then two
 // near it (a fold is a local accident of one remeshing; another edge
 // length rarely folds at the same place, and faces stay within 10 % of
@@ -221,19 +220,14 @@ bool join_retry(PrintableOptions& options, double area_apart, int tries_so_far, 
 
 TriMesh keep_largest_shell(TriMesh mesh, PrintableReport& r) {
   const Shells s = shells_of(mesh);
-  const std::size_t shells = s.count;
-  const std::vector<std::uint32_t>& shell = s.of_face;
-  const std::vector<double>& area = s.area;
-  const std::uint32_t keep = s.largest;
-  const double total = s.total;
   r.run.set_counter("dropped_shells", 0);
-  if (shells <= 1) return mesh;
+  if (s.count <= 1) return mesh;
   // The kept faces, on their own vertices (in the old order).
   std::vector<std::uint32_t> remap(mesh.num_vertices(), std::uint32_t(-1));
   TriMesh kept;
   kept.unit = mesh.unit;
   for (std::size_t f = 0; f < mesh.num_faces(); ++f) {
-    if (shell[f] != keep) continue;
+    if (s.of_face[f] != s.largest) continue;
     for (const std::uint32_t v : mesh.faces[f]) remap[v] = 0;  // used; numbered below
     kept.faces.push_back(mesh.faces[f]);
   }
@@ -242,11 +236,10 @@ TriMesh keep_largest_shell(TriMesh mesh, PrintableReport& r) {
     if (remap[v] != std::uint32_t(-1)) remap[v] = next++, kept.positions.push_back(mesh.positions[v]);
   for (Face& face : kept.faces)
     for (std::uint32_t& v : face) v = remap[v];
-  const std::size_t dropped_faces = mesh.num_faces() - kept.num_faces();
-  r.run.set_counter("dropped_shells", count(shells - 1));
-  r.run.add_event("shells.dropped", {{"count", count(shells - 1)},
-                                     {"faces", count(dropped_faces)},
-                                     {"area_fraction", total > 0 ? 1.0 - area[keep] / total : 0.0}});
+  r.run.set_counter("dropped_shells", count(s.count - 1));
+  r.run.add_event("shells.dropped", {{"count", count(s.count - 1)},
+                                     {"faces", count(mesh.num_faces() - kept.num_faces())},
+                                     {"area_fraction", area_outside_largest_shell(mesh)}});
   return kept;
 }
 
