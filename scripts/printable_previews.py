@@ -52,7 +52,11 @@ def main():
     hairfab.set_log_level("error")
     for name, strands, head in inputs():
         camera = camera_for(strands)
-        panels = [to_srgb8(hairfab.render(strands, camera=camera))]
+        # Fibres 1/2000 of the hairstyle's size: visible at this resolution
+        # whatever the file's unit (Bangs_100's "cm" are not centimetres).
+        points = np.asarray(strands.points)
+        radius = float(np.linalg.norm(points.max(axis=0) - points.min(axis=0))) / 2000
+        panels = [to_srgb8(hairfab.render(strands, camera=camera, scene={"radius": radius}))]
         for method in (None, "voxel"):
             kwargs = {"method": method} if method else {}
             mesh, report = hairfab.printable(strands, head, **kwargs)
