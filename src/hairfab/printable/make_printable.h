@@ -7,17 +7,18 @@
 // Chen et al. section 4; `wrap`: alpha wrapping with an offset; `voxel`,
 // `sdf`: the baselines of Chen et al. Fig. 9) -> repair -> re-wrap (alpha
 // wrap of the reconstruction, only when repair leaves non-manifold or
-// self-intersecting parts) -> optional union with the head -> isotropic
-// remeshing to the target face count (Chen et al. section 4.2; folds removed
-// locally or repaired, retried with shorter edges, or skipped when it breaks
-// the surface) -> direction field (Chen et al. section 5) -> printability
+// self-intersecting parts) -> optional union with the head -> one solid
+// (single_shell: pieces apart from the largest shell joined by a wrap with
+// a larger alpha, or dropped) -> isotropic remeshing to the target face
+// count (Chen et al. section 4.2; folds removed locally or repaired, retried
+// at other edge lengths, or skipped when it breaks the surface) -> direction field (Chen et al. section 5) -> printability
 // check at print size -> fidelity metrics. The output is never returned
 // unless it passes check_printability: the pipeline repairs, and otherwise
 // throws NotPrintableError with the failed checks. `wrap` results that fail
 // only the thickness check run again with a 1.5x offset, up to twice (1.5x,
 // then 2.25x: sparse hair); the earlier runs' stages are then kept with the
-// prefixes "first_" and "second_" ("first_wrap", ...),
-// its events before the "wrap.thin_retry" event.
+// prefixes "first_" and "second_" ("first_wrap", ...), their events before
+// each "wrap.thin_retry" event.
 //
 // Print size: the bounding-box height (y extent) of the hairstyle, or of
 // hair and head together with merge_head, is print_height_mm; thickness is
