@@ -189,6 +189,8 @@ struct Shells {
   std::vector<double> area;
   std::uint32_t largest = 0;
   double total = 0;
+  // The fraction of the area outside the largest shell.
+  double area_apart() const { return count > 1 && total > 0 ? 1.0 - area[largest] / total : 0.0; }
 };
 
 Shells shells_of(const TriMesh& mesh) {
@@ -205,10 +207,7 @@ Shells shells_of(const TriMesh& mesh) {
 
 }  // namespace
 
-double area_outside_largest_shell(const TriMesh& mesh) {
-  const Shells s = shells_of(mesh);
-  return s.count > 1 && s.total > 0 ? 1.0 - s.area[s.largest] / s.total : 0.0;
-}
+double area_outside_largest_shell(const TriMesh& mesh) { return shells_of(mesh).area_apart(); }
 
 bool join_retry(PrintableOptions& options, double area_apart, int tries_so_far, PrintableReport& r) {
   if (options.method != PrintableMethod::kWrap || tries_so_far >= kMaxJoinRetries) return false;
@@ -239,7 +238,7 @@ TriMesh keep_largest_shell(TriMesh mesh, PrintableReport& r) {
   r.run.set_counter("dropped_shells", count(s.count - 1));
   r.run.add_event("shells.dropped", {{"count", count(s.count - 1)},
                                      {"faces", count(mesh.num_faces() - kept.num_faces())},
-                                     {"area_fraction", area_outside_largest_shell(mesh)}});
+                                     {"area_fraction", s.area_apart()}});
   return kept;
 }
 

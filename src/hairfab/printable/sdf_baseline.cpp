@@ -13,7 +13,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <mutex>
 #include <string>
 #include <thread>
 #include <vector>
@@ -25,11 +24,6 @@
 
 namespace hairfab {
 namespace {
-
-void init_openvdb() {
-  static std::once_flag once;
-  std::call_once(once, [] { openvdb::initialize(); });
-}
 
 struct Sums {
   openvdb::FloatGrid::Ptr weight = openvdb::FloatGrid::create(0.f);
@@ -86,7 +80,7 @@ TriMesh sdf_baseline(const Strands& strands, const SdfOptions& options) {
   const double kernel_radius = kernel_voxels * dx;
   const std::vector<Vec3f> particles =
       detail::strand_samples(strands, options.sample_spacing_voxels * dx, "sdf baseline");
-  init_openvdb();
+  detail::init_openvdb();
 
   // Per-thread sums over contiguous runs of particles (neighbours along a
   // strand share voxels, so each thread's grid stays compact), then added.

@@ -38,13 +38,6 @@
 namespace hairfab {
 namespace {
 
-// openvdb::initialize() registers grid types (needed for I/O only, but
-// cheap); once per process.
-void init_openvdb() {
-  static std::once_flag once;
-  std::call_once(once, [] { openvdb::initialize(); });
-}
-
 // Half-widths w (box of 2 w + 1 voxels) of kPasses box filters whose
 // cascade has variance closest to sigma^2 (Kovesi 2010). Passes of width 0
 // are left out.
@@ -94,6 +87,11 @@ struct Particles {
 }  // namespace
 
 namespace detail {
+
+void init_openvdb() {
+  static std::once_flag once;
+  std::call_once(once, [] { openvdb::initialize(); });
+}
 
 std::vector<Vec3f> strand_samples(const Strands& strands, double spacing, const char* what) {
   double count = 0;  // first, so that an absurd spacing fails before allocating
@@ -210,7 +208,7 @@ TriMesh voxel_baseline(const Strands& strands, const VoxelOptions& options) {
   const int band = support + 2 + int(std::ceil(std::abs(options.level_voxels)));
   const double dx = detail::checked_voxel_size(strands, options.grid,
                                                options.strand_radius_voxels + band + 1, "voxel baseline");
-  init_openvdb();
+  detail::init_openvdb();
 
   // 1. Signed distance of the tubes: spheres every voxel along the strands.
   using openvdb::FloatGrid;
