@@ -1,7 +1,12 @@
 #include "hairfab/printable/direction_field.h"
 
+#include <Eigen/Eigenvalues>
+
+#include <cmath>
+
 #include "hairfab/spatial/point_index.h"
 #include "hairfab/util/error.h"
+#include "hairfab/util/options.h"
 #include "hairfab/util/parallel.h"
 
 namespace hairfab {
@@ -45,11 +50,37 @@ const Vec3f& StrandPointIndex::point(std::size_t i) const { return impl_->index.
 const Vec3f& StrandPointIndex::tangent(std::size_t i) const { return impl_->tangents[i]; }
 std::size_t StrandPointIndex::size() const { return impl_->index.points().size(); }
 
-void embed_direction_field(TriMesh& mesh, const Strands& strands) {
+Vec3f StrandPointIndex::principal_tangent(std::size_t center, float radius) const {
+  const Vec3f& t0 = tangent(center);
+  if (!(radius > 0.f)) return t0;
+  // Gaussian weights with sigma = radius / 2: the ball's rim counts e^-2.
+  const Vec3f& c = point(center);
+  const float inv_two_sigma2 = 2.f / (radius * radius);
+  Eigen::Matrix3f tensor = Eigen::Matrix3f::Zero();
+  impl_->index.for_each_within(c, radius, [&](std::uint32_t i, float d) {
+    const Vec3f& t = impl_->tangents[i];
+    tensor += std::exp(-d * d * inv_two_sigma2) * (t * t.transpose());
+  });
+  if (tensor.isZero()) return t0;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3f> eigen;
+  eigen.computeDirect(tensor);
+  Vec3f d = eigen.eigenvectors().col(2);  // eigenvalues ascend
+  if (!d.allFinite() || d.isZero()) return t0;
+  d.normalize();
+  // A line field has no sign; keep the strands' root-to-tip one.
+  return d.dot(t0) < 0.f ? Vec3f(-d) : d;
+}
+
+void embed_direction_field(TriMesh& mesh, const Strands& strands, double mm_per_unit,
+                           const DirectionFieldOptions& options) {
+  validate_fields(options, "direction_field");
+  if (!(std::isfinite(mm_per_unit) && mm_per_unit > 0.0))
+    throw InvalidArgument("mm_per_unit", "must be finite and > 0");
   const StrandPointIndex index(strands);
+  const float radius = float(options.radius_mm / mm_per_unit);
   mesh.directions.assign(mesh.num_vertices(), Vec3f::Zero());
   parallel_for(0, mesh.num_vertices(), [&](std::size_t v) {
-    mesh.directions[v] = index.tangent(index.nearest(mesh.positions[v]));
+    mesh.directions[v] = index.principal_tangent(index.nearest(mesh.positions[v]), radius);
   });
 }
 

@@ -51,7 +51,7 @@ TriMesh run_stages(const Strands& strands, const TriMesh* head, const PrintableO
   if (options.single_shell) mesh = stage::keep_largest_shell(std::move(mesh), r);
   stage::RemeshResult remeshed = stage::remesh(std::move(mesh), r.options, r.mm_per_unit, r);
   mesh = std::move(remeshed.mesh);
-  stage::direction_field(mesh, used, hair_surface ? &*hair_surface : nullptr, r);
+  stage::direction_field(mesh, used, hair_surface ? &*hair_surface : nullptr, r.options, r.mm_per_unit, r);
   mesh.unit = strands.unit;
   try {
     stage::check(mesh, std::move(remeshed.check), options, r);

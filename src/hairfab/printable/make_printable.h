@@ -62,6 +62,7 @@
 #include "hairfab/geometry/remesh.h"
 #include "hairfab/printable/alpha_wrap.h"
 #include "hairfab/printable/chen.h"
+#include "hairfab/printable/direction_field.h"
 #include "hairfab/printable/metrics.h"
 #include "hairfab/printable/sdf_baseline.h"
 #include "hairfab/printable/voxel_baseline.h"
@@ -116,6 +117,8 @@ struct PrintableOptions {
   // larger alpha, wrap.join_retry) or dropped before remeshing and counted,
   // and the final check fails a mesh of several shells.
   bool single_shell = true;
+  // The mesh's per-vertex hair directions (Chen et al. section 5).
+  DirectionFieldOptions direction_field;
   // Compute FidelityMetrics against the input strands.
   bool measure = true;
   FidelityOptions fidelity{.max_strand_points = 100'000};
@@ -152,6 +155,7 @@ struct PrintableOptions {
       {.help = "one solid: floating pieces are joined (wrap) or dropped and one shell is required "
                "(--multiple-shells: keep every shell)",
        .flag = "multiple-shells"});
+    v("direction_field", s.direction_field);
     v("measure", s.measure, {.help = "compute the fidelity metrics against the strands"});
     v("fidelity", s.fidelity);
   }

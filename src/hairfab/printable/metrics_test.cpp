@@ -129,7 +129,7 @@ TEST(DirectionField, EveryVertexGetsItsNearestStrandTangent) {
   ParametricHead head;
   TriMesh mesh = head.mesh(8);
   const Strands s = testing::make_helix_strands(30, 16, 5);
-  embed_direction_field(mesh, s);
+  embed_direction_field(mesh, s, 1.0, {.radius_mm = 0});  // Chen et al.'s field
   ASSERT_EQ(mesh.directions.size(), mesh.num_vertices());
   const StrandPointIndex index(s);
   const std::vector<Vec3f> t = strand_tangents(s);
@@ -145,6 +145,41 @@ TEST(DirectionField, EveryVertexGetsItsNearestStrandTangent) {
     EXPECT_NEAR(std::abs(mesh.directions[v].dot(t[best])), 1.f, 1e-3f);
   }
   EXPECT_THROW(embed_direction_field(mesh, Strands{}), InvalidData);
+  EXPECT_THROW(embed_direction_field(mesh, s, 0.0), InvalidArgument);
+  EXPECT_THROW(embed_direction_field(mesh, s, 1.0, {.radius_mm = -1}), InvalidArgument);
+}
+
+// Wavy strands along +y in a sheet (x = x0 + A sin(2 pi y / L + phase), a
+// different phase per strand, tangents up to ~43 degrees off y): the
+// averaged field follows the sheet's direction, y, while the nearest
+// tangent is whichever wave's phase passes closest.
+TEST(DirectionField, AveragedFieldFollowsTheLockNotOneWave) {
+  Strands s;
+  const float kPi = 3.14159265f, amplitude = 0.15f, wavelength = 1.0f;
+  for (int k = 0; k < 40; ++k) {
+    const float x0 = 0.05f * float(k), phase = 2.399963f * float(k);  // golden angle
+    std::vector<Vec3f> pts;
+    for (int i = 0; i <= 200; ++i) {
+      const float y = 0.02f * float(i);
+      pts.emplace_back(x0 + amplitude * std::sin(2 * kPi * y / wavelength + phase), y, 0.f);
+    }
+    s.add_strand(pts);
+  }
+  TriMesh mesh;  // vertices in front of the sheet, as a wrap's would be
+  for (int i = 0; i < 10; ++i)
+    for (int j = 0; j < 10; ++j) mesh.positions.emplace_back(0.3f + 0.15f * i, 0.5f + 0.3f * j, 0.05f);
+  auto worst_angle_to_y = [&](const DirectionFieldOptions& o) {
+    embed_direction_field(mesh, s, 1.0, o);
+    float worst = 0;
+    for (const Vec3f& d : mesh.directions)
+      worst = std::max(worst, std::acos(std::min(1.f, std::abs(d.y()))) * 180.f / kPi);
+    return worst;
+  };
+  EXPECT_LT(worst_angle_to_y({.radius_mm = 1.0}), 10.f);  // a ball of a wavelength
+  EXPECT_GT(worst_angle_to_y({.radius_mm = 0.0}), 20.f);
+  // Signs stay root to tip (+y) after averaging.
+  embed_direction_field(mesh, s, 1.0, {.radius_mm = 1.0});
+  for (const Vec3f& d : mesh.directions) EXPECT_GT(d.y(), 0.f);
 }
 
 }  // namespace

@@ -339,9 +339,10 @@ RemeshResult remesh(TriMesh mesh, const PrintableOptions& options, double mm_per
   return {std::move(original.mesh), std::move(original.check)};
 }
 
-void direction_field(TriMesh& mesh, const Strands& used, const TriMesh* hair_surface, PrintableReport& r) {
+void direction_field(TriMesh& mesh, const Strands& used, const TriMesh* hair_surface,
+                     const PrintableOptions& options, double mm_per_unit, PrintableReport& r) {
   ScopedStage stage(&r.run, "direction_field");
-  embed_direction_field(mesh, used);
+  embed_direction_field(mesh, used, mm_per_unit, options.direction_field);
   mesh.compute_vertex_normals();
   if (!hair_surface) return;
   // Vertices on the hair's surface are hair, the rest is head. Remeshing

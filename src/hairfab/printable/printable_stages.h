@@ -127,11 +127,12 @@ struct RemeshResult {
 // unchanged, no check.
 RemeshResult remesh(TriMesh mesh, const PrintableOptions& options, double mm_per_unit, PrintableReport& report);
 
-// Stage "direction_field": the direction field from the nearest strand
-// point (Chen et al. section 5), vertex normals, and with hair_surface (the
+// Stage "direction_field": the direction field from the strands
+// (Chen et al. section 5; options.direction_field), vertex normals, and with hair_surface (the
 // hair before a union with the head) the hair mask: 1 on the hair's
 // surface, 0 on the head.
-void direction_field(TriMesh& mesh, const Strands& used, const TriMesh* hair_surface, PrintableReport& report);
+void direction_field(TriMesh& mesh, const Strands& used, const TriMesh* hair_surface,
+                     const PrintableOptions& options, double mm_per_unit, PrintableReport& report);
 
 // Stage "check" (timed only when `checked` is empty): report.check, from
 // `checked` when the remeshing already checked this geometry; throws
