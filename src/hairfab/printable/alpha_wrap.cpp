@@ -11,13 +11,17 @@
 
 #include <algorithm>
 #include <cmath>
+#include <future>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "hairfab/geometry/cgal_mesh.h"
+#include "hairfab/geometry/mesh_boolean.h"
 #include "hairfab/geometry/printability.h"
 #include "hairfab/strands/resample.h"
 #include "hairfab/util/error.h"
+#include "hairfab/util/log.h"
 #include "hairfab/util/options.h"
 
 namespace hairfab {
@@ -37,6 +41,21 @@ using Wrapper = CGAL::Alpha_wraps_3::internal::Alpha_wrap_3<Oracle>;
 constexpr double kMaxExtentOverAlpha = 5000.0;
 // Same for the offset, which bounds the size of the facets near the input.
 constexpr double kMaxExtentOverOffset = 20000.0;
+
+// Parallel wrap (WrapOptions::blocks = 2): CGAL's wrap is sequential, so the
+// hairstyle is cut in two at the median x (the left and right of the head)
+// and the halves are wrapped on two threads, then united (CGAL
+// corefinement). Each half's wrap takes about half the time of the whole
+// one (its output is half the size), the union ~0.1 s. The halves share the
+// segments of a slab of +-kBlockOverlapPerAlpha x alpha around the cut:
+// without it each wrap rounds off at the cut and the union keeps a groove
+// of pits along it (visible on the parting); with a full alpha the two
+// nearly coincident surfaces over the slab gave slivers that CGAL's
+// remeshing asserted on (measured on a 10k wavy hairstyle). Below
+// kMinSegmentsPerBlock segments per half the wrap is quick anyway and is
+// done in one piece.
+constexpr std::size_t kMinSegmentsPerBlock = 20000;
+constexpr double kBlockOverlapPerAlpha = 0.5;
 
 bool finite_positive(double v) { return std::isfinite(v) && v > 0.0; }
 
@@ -79,6 +98,47 @@ Strands coarsened(const Strands& strands, double segment_length) {
     out.add_strand(resampled.strand_size(s) < strands.strand_size(s) ? resampled.strand(s)
                                                                      : strands.strand(s));
   return out;
+}
+
+// One wrap of a segment soup. The oracle keeps iterators into its own copy
+// of the segments, so they are added in one call.
+CgalMesh wrap_segments(const std::vector<Segment>& segments, double alpha, double offset) {
+  Oracle oracle;
+  oracle.add_segment_soup(segments);
+  Wrapper wrapper(oracle);
+  CgalMesh wrap;
+  wrapper(alpha, offset, wrap);
+  if (wrap.number_of_faces() == 0)
+    throw InternalError("alpha wrap: CGAL returned an empty wrap");
+  return wrap;
+}
+
+// The two halves (see kBlockOverlapPerAlpha), cut at the median x of the
+// segment midpoints (x: left-right in hairfab's frame), wrapped on two
+// threads and united; nullopt when the union fails.
+std::optional<TriMesh> wrap_in_two_halves(const std::vector<Segment>& segments, double alpha,
+                                          double offset, LengthUnit unit) {
+  std::vector<double> xs(segments.size());
+  for (std::size_t i = 0; i < segments.size(); ++i)
+    xs[i] = 0.5 * (segments[i].source().x() + segments[i].target().x());
+  std::vector<double> sorted = xs;
+  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+  const double median = sorted[sorted.size() / 2];
+  const double overlap = kBlockOverlapPerAlpha * alpha;
+  std::vector<Segment> left, right;
+  for (std::size_t i = 0; i < segments.size(); ++i) {
+    if (xs[i] < median + overlap) left.push_back(segments[i]);
+    if (xs[i] >= median - overlap) right.push_back(segments[i]);
+  }
+  // The future joins its thread even when the wrap below throws.
+  auto left_wrap = std::async(std::launch::async, [&] { return wrap_segments(left, alpha, offset); });
+  CgalMesh right_wrap = wrap_segments(right, alpha, offset);
+  try {
+    return mesh_union(detail::from_cgal(left_wrap.get(), unit), detail::from_cgal(std::move(right_wrap), unit));
+  } catch (const InvalidData& e) {
+    log_warning("alpha wrap: the union of the two halves failed (", e.what(), "); wrapping in one piece");
+    return std::nullopt;
+  }
 }
 
 }  // namespace
@@ -124,17 +184,11 @@ TriMesh alpha_wrap_strands(const Strands& strands, double mm_per_unit,
   const std::vector<Segment> segments =
       strand_segments(coarsened(strands, segment_length), 1e-3 * offset);
 
-  // The oracle keeps iterators into its own copy of the segments, so they
-  // are added in one call.
-  Oracle oracle;
-  oracle.add_segment_soup(segments);
-  Wrapper wrapper(oracle);
-  CgalMesh wrap;
-  wrapper(alpha, offset, wrap);
-  if (wrap.number_of_faces() == 0)
-    throw InternalError("alpha wrap: CGAL returned an empty wrap");
-
-  TriMesh mesh = detail::from_cgal(std::move(wrap), strands.unit);
+  std::optional<TriMesh> halves;
+  if (options.blocks >= 2 && segments.size() >= 2 * kMinSegmentsPerBlock)
+    halves = wrap_in_two_halves(segments, alpha, offset, strands.unit);
+  TriMesh mesh = halves ? std::move(*halves)
+                        : detail::from_cgal(wrap_segments(segments, alpha, offset), strands.unit);
   // CGAL orients the wrap to bound a volume (outer shells outward, cavity
   // shells inward); flip if its convention ever disagrees with ours.
   if (mesh.signed_volume() < 0.0)

@@ -18,6 +18,8 @@
 //   alpha 4 mm: ~18k faces, ~5 s.
 // The default alpha of 3 mm is the compromise for the <= 10 s budget of the
 // `wrap` method (the remeshing that follows restores the face density).
+// blocks = 2 (default) wraps the left and right halves on two threads and
+// unites them, about half the wall time on two cores (alpha_wrap.cpp).
 #pragma once
 
 #include <cstddef>
@@ -47,6 +49,11 @@ struct WrapOptions {
   // size) before wrapping; 0 = the offset (finer buys nothing: the wrap
   // cannot resolve below its offset).
   double segment_mm = 0.0;
+  // 2: the left and right halves are wrapped in parallel and united (the
+  // union is the wrap of the whole to within the wrap's own variation); 1:
+  // one wrap. Falls back to one wrap when the halves are small (< 20k
+  // segments each) or their union fails.
+  int blocks = 2;
 
   template <class Self, class V>
   static void fields(Self& s, V& v) {
@@ -58,6 +65,8 @@ struct WrapOptions {
                                  .ref = "Portaneri et al. 2022", .flag = "offset"});
     v("segment_mm", s.segment_mm, {.min = 0, .unit = "mm",
                                    .help = "wrap: strand resampling before wrapping (0 = the offset)"});
+    v("blocks", s.blocks, {.min = 1, .max = 2,
+                           .help = "wrap: 2 = wrap the left and right halves on two threads and unite them; 1 = one wrap"});
   }
   void validate(const std::string& path = "wrap") const;
 

@@ -88,6 +88,39 @@ TEST(AlphaWrapTest, WrapIsPrintableAndEnclosesEveryStrandAtTheOffset) {
   }
 }
 
+// The parallel wrap (blocks = 2: left and right halves wrapped on two
+// threads and united) is a printable solid that encloses every strand, and
+// it is the one-piece wrap to within the wrap's own tolerance: the same
+// volume to 2 %, its vertices on average within half the offset of the
+// whole's surface and all within alpha (which gaps a wrap bridges near the
+// cut depends on the strands across it, up to alpha).
+TEST(AlphaWrapTest, TwoHalvesUniteIntoTheWrapOfTheWhole) {
+  static const Strands s = testing::generated_hairstyle(HairStyle::kShort, 3000);  // 45k segments
+  const double scale = mm_per_unit(s, 100.0);
+  WrapOptions one = test_options(), two = test_options();
+  one.blocks = 1;
+  two.blocks = 2;
+  const TriMesh whole = alpha_wrap_strands(s, scale, one);
+  const TriMesh halves = alpha_wrap_strands(s, scale, two);
+  ASSERT_NE(halves.num_vertices(), whole.num_vertices());  // the halves were wrapped
+  const PrintabilityReport r = check_printability(halves);
+  EXPECT_TRUE(r.closed && r.edge_manifold && r.vertex_manifold && r.oriented && r.positive_volume);
+  EXPECT_TRUE(r.no_self_intersections) << r.self_intersecting_pairs << " pairs";
+  EXPECT_EQ(r.shells, 1u);
+  const MeshDistance to_halves(halves, {.require_closed = true});
+  for (const Vec3f& p : s.points) ASSERT_LT(to_halves.signed_distance(p), 0.f) << p.transpose();
+  EXPECT_NEAR(halves.signed_volume() / whole.signed_volume(), 1.0, 0.02);
+  const double offset = *two.offset_mm / scale, alpha = two.alpha_mm / scale;
+  const MeshDistance to_whole(whole);
+  double worst = 0, sum = 0;
+  for (const Vec3f& v : halves.positions) {
+    const double d = to_whole.closest(v).distance;
+    worst = std::max(worst, d), sum += d;
+  }
+  EXPECT_LT(sum / double(halves.num_vertices()), 0.5 * offset);  // measured: 0.36
+  EXPECT_LT(worst, alpha);
+}
+
 TEST(AlphaWrapTest, SmallerAlphaGivesMoreDetail) {
   const Strands& s = small_hairstyle();
   const double scale = mm_per_unit(s, 100.0);
