@@ -73,10 +73,14 @@ Vec3f StrandPointIndex::principal_tangent(std::size_t center, float radius) cons
 
 void embed_direction_field(TriMesh& mesh, const Strands& strands, double mm_per_unit,
                            const DirectionFieldOptions& options) {
+  embed_direction_field(mesh, StrandPointIndex(strands), mm_per_unit, options);
+}
+
+void embed_direction_field(TriMesh& mesh, const StrandPointIndex& index, double mm_per_unit,
+                           const DirectionFieldOptions& options) {
   validate_fields(options, "direction_field");
   if (!(std::isfinite(mm_per_unit) && mm_per_unit > 0.0))
     throw InvalidArgument("mm_per_unit", "must be finite and > 0");
-  const StrandPointIndex index(strands);
   const float radius = float(options.radius_mm / mm_per_unit);
   mesh.directions.assign(mesh.num_vertices(), Vec3f::Zero());
   parallel_for(0, mesh.num_vertices(), [&](std::size_t v) {

@@ -74,5 +74,8 @@ class StrandPointIndex {
 // InvalidArgument for a bad mm_per_unit or options.
 void embed_direction_field(TriMesh& mesh, const Strands& strands, double mm_per_unit = 1.0,
                            const DirectionFieldOptions& options = {});
+// The same from the strands' point index.
+void embed_direction_field(TriMesh& mesh, const StrandPointIndex& index, double mm_per_unit = 1.0,
+                           const DirectionFieldOptions& options = {});
 
 }  // namespace hairfab

@@ -1,5 +1,6 @@
 #include "hairfab/printable/make_printable.h"
 
+#include <future>
 #include <optional>
 #include <utility>
 
@@ -48,10 +49,14 @@ TriMesh run_stages(const Strands& strands, const TriMesh* head, const PrintableO
     const double apart = stage::area_outside_largest_shell(mesh);
     if (!(apart > stage::kMaxDroppedArea) || !stage::join_retry(r.options, apart, join, r)) break;
   }
+  // The strands' point index (direction field, metrics) is built on the
+  // second core while the remesher, which is sequential, runs.
+  std::future<StrandPointIndex> index = std::async(std::launch::async, [&] { return StrandPointIndex(used); });
   if (options.single_shell) mesh = stage::keep_largest_shell(std::move(mesh), r);
   stage::RemeshResult remeshed = stage::remesh(std::move(mesh), r.options, r.mm_per_unit, r);
   mesh = std::move(remeshed.mesh);
-  stage::direction_field(mesh, used, hair_surface ? &*hair_surface : nullptr, r.options, r.mm_per_unit, r);
+  const StrandPointIndex used_index = index.get();
+  stage::direction_field(mesh, used_index, hair_surface ? &*hair_surface : nullptr, r.options, r.mm_per_unit, r);
   mesh.unit = strands.unit;
   try {
     stage::check(mesh, std::move(remeshed.check), options, r);
@@ -59,7 +64,7 @@ TriMesh run_stages(const Strands& strands, const TriMesh* head, const PrintableO
     r.total_seconds = total.seconds();
     throw;
   }
-  stage::metrics(mesh, used, options, r);
+  stage::metrics(mesh, used, used_index, options, r);
   r.total_seconds = total.seconds();
   return mesh;
 }

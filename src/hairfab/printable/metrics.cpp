@@ -47,13 +47,21 @@ Vec3f barycentric(const Vec3f& p, const Vec3f& a, const Vec3f& b, const Vec3f& c
 
 FidelityMetrics measure_fidelity(const TriMesh& mesh, const Strands& strands,
                                  const FidelityOptions& options) {
+  strands.validate();
+  if (strands.points.empty()) throw InvalidData("fidelity: the strands have no points");
+  return measure_fidelity(mesh, strands, StrandPointIndex(strands), options);
+}
+
+FidelityMetrics measure_fidelity(const TriMesh& mesh, const Strands& strands, const StrandPointIndex& index,
+                                 const FidelityOptions& options) {
   options.validate();
   mesh.validate();
   strands.validate();
   if (strands.points.empty()) throw InvalidData("fidelity: the strands have no points");
+  if (index.size() != strands.points.size())
+    throw InvalidArgument("index", "is over " + std::to_string(index.size()) + " points, the strands have " +
+                                       std::to_string(strands.points.size()));
   const MeshDistance distance(mesh);  // throws InvalidData for an empty mesh
-  const StrandPointIndex index(strands);
-  const std::vector<Vec3f> tangents = strand_tangents(strands);
 
   FidelityMetrics m;
   m.faces = mesh.num_faces();
@@ -82,7 +90,7 @@ FidelityMetrics measure_fidelity(const TriMesh& mesh, const Strands& strands,
     forward[k] = c.distance;
     covered[k] = c.distance <= covered_within ||
                  (closed && (strands.points[i] - c.point).dot(c.normal) < 0.f);
-    if (!has_directions || c.distance > band || tangents[i].isZero()) return;
+    if (!has_directions || c.distance > band || index.tangent(i).isZero()) return;
     const Face& f = mesh.faces[c.face];
     const Vec3f w = barycentric(c.point, mesh.positions[f[0]], mesh.positions[f[1]],
                                 mesh.positions[f[2]]);
@@ -92,7 +100,7 @@ FidelityMetrics measure_fidelity(const TriMesh& mesh, const Strands& strands,
     const Vec3f& d0 = mesh.directions[f[0]];
     auto aligned = [&](const Vec3f& d) { return d.dot(d0) < 0.f ? Vec3f(-d) : d; };
     const Vec3f d = w[0] * d0 + w[1] * aligned(mesh.directions[f[1]]) + w[2] * aligned(mesh.directions[f[2]]);
-    if (d.norm() > 0) agreement[k] = std::abs(d.normalized().dot(tangents[i]));
+    if (d.norm() > 0) agreement[k] = std::abs(d.normalized().dot(index.tangent(i)));
   });
   std::vector<double> reverse(mesh.num_vertices());
   parallel_for(0, mesh.num_vertices(), [&](std::size_t v) {

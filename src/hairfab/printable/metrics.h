@@ -24,6 +24,7 @@
 
 #include "hairfab/core/strands.h"
 #include "hairfab/core/trimesh.h"
+#include "hairfab/printable/direction_field.h"
 #include "hairfab/util/fields.h"
 
 namespace hairfab {
@@ -99,6 +100,11 @@ struct FidelityMetrics {
 // Mesh and strands in the same frame and unit. Throws InvalidArgument for
 // bad options and InvalidData for an empty or invalid mesh or strands.
 FidelityMetrics measure_fidelity(const TriMesh& mesh, const Strands& strands,
+                                 const FidelityOptions& options = {});
+// The same with the strands' point index already built (make_printable
+// builds it while the remesher runs); throws InvalidArgument when the
+// index is not over these strands' points.
+FidelityMetrics measure_fidelity(const TriMesh& mesh, const Strands& strands, const StrandPointIndex& index,
                                  const FidelityOptions& options = {});
 
 }  // namespace hairfab

@@ -339,7 +339,7 @@ RemeshResult remesh(TriMesh mesh, const PrintableOptions& options, double mm_per
   return {std::move(original.mesh), std::move(original.check)};
 }
 
-void direction_field(TriMesh& mesh, const Strands& used, const TriMesh* hair_surface,
+void direction_field(TriMesh& mesh, const StrandPointIndex& used, const TriMesh* hair_surface,
                      const PrintableOptions& options, double mm_per_unit, PrintableReport& r) {
   ScopedStage stage(&r.run, "direction_field");
   embed_direction_field(mesh, used, mm_per_unit, options.direction_field);
@@ -371,13 +371,14 @@ void check(const TriMesh& mesh, std::optional<PrintabilityReport> checked, const
                             ": the result is not printable after repair: " + join_problems(r.check));
 }
 
-void metrics(const TriMesh& mesh, const Strands& used, const PrintableOptions& options, PrintableReport& r) {
+void metrics(const TriMesh& mesh, const Strands& used, const StrandPointIndex& used_index,
+             const PrintableOptions& options, PrintableReport& r) {
   if (!options.measure) return;
   ScopedStage stage(&r.run, "metrics");
   FidelityOptions fidelity = options.fidelity;
   // Covered: within the printable wall of the surface at print size.
   if (!(fidelity.coverage_distance > 0)) fidelity.coverage_distance = options.min_wall_mm / r.mm_per_unit;
-  r.fidelity = measure_fidelity(mesh, used, fidelity);
+  r.fidelity = measure_fidelity(mesh, used, used_index, fidelity);
   r.run.set_metric("mean_distance_mm", r.fidelity->mean_distance * r.mm_per_unit);
   r.run.set_metric("std_distance_mm", r.fidelity->std_distance * r.mm_per_unit);
   r.run.set_metric("hausdorff_mm", r.fidelity->hausdorff * r.mm_per_unit);

@@ -131,7 +131,7 @@ RemeshResult remesh(TriMesh mesh, const PrintableOptions& options, double mm_per
 // (Chen et al. section 5; options.direction_field), vertex normals, and with hair_surface (the
 // hair before a union with the head) the hair mask: 1 on the hair's
 // surface, 0 on the head.
-void direction_field(TriMesh& mesh, const Strands& used, const TriMesh* hair_surface,
+void direction_field(TriMesh& mesh, const StrandPointIndex& used, const TriMesh* hair_surface,
                      const PrintableOptions& options, double mm_per_unit, PrintableReport& report);
 
 // Stage "check" (timed only when `checked` is empty): report.check, from
@@ -143,7 +143,8 @@ void check(const TriMesh& mesh, std::optional<PrintabilityReport> checked, const
 
 // Stage "metrics" (with options.measure): report.fidelity and the metrics
 // mean_distance_mm, std_distance_mm, hausdorff_mm.
-void metrics(const TriMesh& mesh, const Strands& used, const PrintableOptions& options, PrintableReport& report);
+void metrics(const TriMesh& mesh, const Strands& used, const StrandPointIndex& used_index,
+             const PrintableOptions& options, PrintableReport& report);
 
 // The wrap's thickness retry: when `failed` (the report of a run that threw
 // NotPrintableError) shows a wrap that is closed and free of

@@ -291,7 +291,7 @@ TEST(PrintableStages, DirectionFieldFollowsTheStrandsAndMasksTheHead) {
   const TriMesh hair = testing::make_icosphere(1.f, 2);
   TriMesh mesh = hair;
   PrintableReport r;
-  stage::direction_field(mesh, s, nullptr, PrintableOptions{}, 1.0, r);
+  stage::direction_field(mesh, StrandPointIndex(s), nullptr, PrintableOptions{}, 1.0, r);
   ASSERT_EQ(mesh.directions.size(), mesh.num_vertices());
   for (const Vec3f& d : mesh.directions) EXPECT_NEAR(std::abs(d.y()), 1.f, 1e-4f);
   EXPECT_EQ(mesh.normals.size(), mesh.num_vertices());
@@ -299,7 +299,7 @@ TEST(PrintableStages, DirectionFieldFollowsTheStrandsAndMasksTheHead) {
   EXPECT_EQ(stage_names(r), std::vector<std::string>{"direction_field"});
   // Hair and a head far from it in one mesh: the mask tells them apart.
   TriMesh both = concatenate(hair, translated(hair, Vec3f(5, 0, 0)));
-  stage::direction_field(both, s, &hair, PrintableOptions{}, 1.0, r);
+  stage::direction_field(both, StrandPointIndex(s), &hair, PrintableOptions{}, 1.0, r);
   ASSERT_EQ(both.hair_mask.size(), both.num_vertices());
   for (std::size_t v = 0; v < both.num_vertices(); ++v)
     EXPECT_EQ(both.hair_mask[v], v < hair.num_vertices() ? 1.f : 0.f) << v;
@@ -342,11 +342,11 @@ TEST(PrintableStages, MetricsOnlyWhenMeasuring) {
   o.measure = false;
   PrintableReport r;
   r.mm_per_unit = 10.0;
-  stage::metrics(sphere, s, resolved(o), r);
+  stage::metrics(sphere, s, StrandPointIndex(s), resolved(o), r);
   EXPECT_FALSE(r.fidelity.has_value());
   EXPECT_TRUE(r.run.stages.empty());
   o.measure = true;
-  stage::metrics(sphere, s, resolved(o), r);
+  stage::metrics(sphere, s, StrandPointIndex(s), resolved(o), r);
   ASSERT_TRUE(r.fidelity.has_value());
   EXPECT_NEAR(r.fidelity->mean_distance, 1.0, 0.05);  // 0.5, 1, 1.5 above the unit sphere
   EXPECT_DOUBLE_EQ(r.run.metric("mean_distance_mm"), 10.0 * r.fidelity->mean_distance);
