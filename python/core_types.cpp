@@ -324,19 +324,21 @@ indices out of range.)")
 
 CameraModel camera_model_from(const std::string& name) {
   const auto model = parse_camera_model(name);
-  if (!model) throw InvalidArgument("model", "expects SIMPLE_PINHOLE, PINHOLE or SIMPLE_RADIAL, got '" + name + "'");
+  if (!model)
+    throw InvalidArgument("model", "expects SIMPLE_PINHOLE, PINHOLE, SIMPLE_RADIAL, RADIAL or OPENCV, got '" + name + "'");
   return *model;
 }
 
 void bind_camera_classes(py::module_& m) {
   py::class_<Camera>(m, "Camera", R"(A calibrated camera (core/camera.h, COLMAP's conventions).
 
-Intrinsics: model ("SIMPLE_PINHOLE", "PINHOLE", "SIMPLE_RADIAL"), width and
-height in pixels, fx, fy, cx, cy in pixels, k1; K is the 3x3 matrix.
+Intrinsics: model ("SIMPLE_PINHOLE", "PINHOLE", "SIMPLE_RADIAL", "RADIAL",
+"OPENCV"), width and height in pixels, fx, fy, cx, cy in pixels, distortion
+k1, k2, p1, p2 (each model uses its own, COLMAP's formulas); K is the 3x3 matrix.
 Extrinsics (world to camera, x_cam = R x_world + t): R (3, 3), t (3,),
 float64 copies. The centre of the top-left pixel is (0.5, 0.5).)")
       .def(py::init([](const std::string& model, int width, int height, double fx, std::optional<double> fy, double cx,
-                       double cy, double k1, py::handle R, py::handle t) {
+                       double cy, double k1, py::handle R, py::handle t, double k2, double p1, double p2) {
              Camera c;
              c.model = camera_model_from(model);
              c.width = width;
@@ -346,13 +348,17 @@ float64 copies. The centre of the top-left pixel is (0.5, 0.5).)")
              c.cx = cx;
              c.cy = cy;
              c.k1 = k1;
+             c.k2 = k2;
+             c.p1 = p1;
+             c.p2 = p2;
              if (!R.is_none()) c.rotation = mat3_from(R, "R");
              if (!t.is_none()) c.translation = vec3_from(t, "t");
              return c;
            }),
            py::arg("model") = "PINHOLE", py::arg("width") = 0, py::arg("height") = 0, py::arg("fx") = 0.0,
            py::arg("fy") = py::none(), py::arg("cx") = 0.0, py::arg("cy") = 0.0, py::arg("k1") = 0.0,
-           py::arg("R") = py::none(), py::arg("t") = py::none())
+           py::arg("R") = py::none(), py::arg("t") = py::none(), py::arg("k2") = 0.0, py::arg("p1") = 0.0,
+           py::arg("p2") = 0.0)
       .def_static(
           "look_at",
           [](py::handle eye, py::handle target, py::handle up, double fov, int width, int height) {
@@ -372,6 +378,9 @@ float64 copies. The centre of the top-left pixel is (0.5, 0.5).)")
       .def_readwrite("cx", &Camera::cx)
       .def_readwrite("cy", &Camera::cy)
       .def_readwrite("k1", &Camera::k1)
+      .def_readwrite("k2", &Camera::k2)
+      .def_readwrite("p1", &Camera::p1)
+      .def_readwrite("p2", &Camera::p2)
       .def_property(
           "K",
           [](const Camera& c) {

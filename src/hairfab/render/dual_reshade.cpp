@@ -16,8 +16,9 @@ DualReshader::DualReshader(const HairScene& scene, const Camera& camera,
   options.validate();
   geometry_options_.samples_per_pixel = options.samples_per_pixel_for(HairIntegrator::kDual);
   camera.validate();
-  if (camera.model == CameraModel::kSimpleRadial && camera.k1 != 0.0)
-    log_warning("render: radial distortion k1 = ", camera.k1, " is ignored (pinhole rays)");
+  if (camera.is_distorted())
+    log_warning("render: the lens distortion of the ", camera_model_name(camera.model),
+                " camera is ignored (pinhole rays)");
   const detail::HairLights lights = detail::place_hair_lights(scene, camera, options);
   light_count_ = detail::dual_light_count(lights);
   const int spp = *geometry_options_.samples_per_pixel;

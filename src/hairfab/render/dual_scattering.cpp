@@ -353,8 +353,9 @@ HairImage render_hair_dual(const HairScene& scene, const Camera& camera,
                            const HairRenderOptions& options, const DualScatteringTables& tables) {
   options.validate();
   camera.validate();
-  if (camera.model == CameraModel::kSimpleRadial && camera.k1 != 0.0)
-    log_warning("render: radial distortion k1 = ", camera.k1, " is ignored (pinhole rays)");
+  if (camera.is_distorted())
+    log_warning("render: the lens distortion of the ", camera_model_name(camera.model),
+                " camera is ignored (pinhole rays)");
   HairRenderOptions o = options;
   o.samples_per_pixel = options.samples_per_pixel_for(HairIntegrator::kDual);
   return render(scene, camera, o, tables);

@@ -45,8 +45,8 @@ SyntheticView render_view(const HairScene& scene, const Camera& camera,
                           const SyntheticCaptureOptions& options, std::size_t view_index,
                           const DualScatteringTables* tables) {
   camera.validate();
-  if (camera.model == CameraModel::kSimpleRadial && camera.k1 != 0)
-    throw InvalidArgument("camera", "synthetic captures need pinhole cameras (k1 = 0)");
+  if (camera.is_distorted())
+    throw InvalidArgument("camera", "synthetic captures need pinhole cameras (no distortion)");
   const int w = camera.width, h = camera.height;
   SyntheticView view;
   view.mask = Image(w, h, 1);
