@@ -1,10 +1,9 @@
 // COLMAP text model reader/writer. Format: https://colmap.github.io/format.html
-// and COLMAP's own src/colmap/scene/reconstruction_io (ReadCamerasText,
-// ReadImagesText), whose reading rules this parser follows.
+// and COLMAP's own src/colmap/scene/reconstruction_io_text.cc (ReadCamerasText,
+// ReadImagesText, ReadPoints3DText), whose reading rules this parser follows.
 #include "hairfab/io/colmap.h"
 
 #include <Eigen/Geometry>
-#include <array>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
@@ -13,14 +12,20 @@
 #include <system_error>
 #include <unordered_map>
 #include <unordered_set>
+#include <utility>
 #include <vector>
 
 #include "hairfab/io/byte_reader.h"
+#include "hairfab/io/colmap_binary.h"
+#include "hairfab/io/colmap_model.h"
 #include "hairfab/util/atomic_file.h"
 #include "hairfab/util/error.h"
 
 namespace hairfab::io {
 namespace {
+
+using colmap_detail::ColmapImage;
+using colmap_detail::ColmapImages;
 
 constexpr std::string_view kWhitespace = " \t";
 
@@ -34,26 +39,6 @@ std::string_view trim(std::string_view s) {
 bool is_skippable(std::string_view line) {
   line = trim(line);
   return line.empty() || line.front() == '#';
-}
-
-// COLMAP models hairfab does not implement, to say "unsupported" rather than
-// "unknown" for them.
-bool is_other_colmap_model(std::string_view name) {
-  static const std::array<std::string_view, 12> kOthers = {"RADIAL",
-                                                           "OPENCV",
-                                                           "OPENCV_FISHEYE",
-                                                           "FULL_OPENCV",
-                                                           "FOV",
-                                                           "SIMPLE_RADIAL_FISHEYE",
-                                                           "RADIAL_FISHEYE",
-                                                           "THIN_PRISM_FISHEYE",
-                                                           "RAD_TAN_THIN_PRISM_FISHEYE",
-                                                           "SIMPLE_DIVISION",
-                                                           "DIVISION",
-                                                           "SIMPLE_FISHEYE"};
-  for (std::string_view m : kOthers)
-    if (m == name) return true;
-  return false;
 }
 
 std::uint32_t parse_id(const LineReader& r, std::string_view token, std::string_view what) {
@@ -94,10 +79,8 @@ std::unordered_map<std::uint32_t, Camera> parse_cameras(std::span<const char> by
     auto model = parse_camera_model(tok[1]);
     std::string model_name(tok[1].substr(0, 40));
     if (!model) {
-      if (is_other_colmap_model(tok[1]))
-        r.fail("camera model " + model_name +
-               " is not supported (hairfab handles SIMPLE_PINHOLE, PINHOLE, SIMPLE_RADIAL); "
-               "undistort the images first, e.g. with colmap image_undistorter");
+      if (colmap_detail::is_colmap_model_name(tok[1]))
+        r.fail(colmap_detail::unsupported_model_message(model_name));
       r.fail("unknown camera model '" + model_name + "'");
     }
     c.model = *model;
@@ -107,61 +90,44 @@ std::unordered_map<std::uint32_t, Camera> parse_cameras(std::span<const char> by
     c.width = static_cast<int>(w);
     c.height = static_cast<int>(h);
     const std::size_t num_params = tok.size() - 4;
-    auto expect_params = [&](std::size_t n, const char* names) {
-      if (num_params != n)
-        r.fail(model_name + " expects " + std::to_string(n) + " parameters (" + names + "), got " +
-               std::to_string(num_params));
-    };
-    auto param = [&](std::size_t i, const char* what) { return parse_finite(r, tok[4 + i], what); };
-    switch (c.model) {
-      case CameraModel::kSimplePinhole:
-        expect_params(3, "f cx cy");
-        c.fx = c.fy = param(0, "f");
-        c.cx = param(1, "cx");
-        c.cy = param(2, "cy");
-        break;
-      case CameraModel::kPinhole:
-        expect_params(4, "fx fy cx cy");
-        c.fx = param(0, "fx");
-        c.fy = param(1, "fy");
-        c.cx = param(2, "cx");
-        c.cy = param(3, "cy");
-        break;
-      case CameraModel::kSimpleRadial:
-        expect_params(4, "f cx cy k");
-        c.fx = c.fy = param(0, "f");
-        c.cx = param(1, "cx");
-        c.cy = param(2, "cy");
-        c.k1 = param(3, "k");
-        break;
-    }
+    const std::size_t expected = camera_model_num_params(c.model);
+    if (num_params != expected)
+      r.fail(model_name + " expects " + std::to_string(expected) + " parameters (" +
+             std::string(camera_model_params(c.model)) + "), got " + std::to_string(num_params));
+    const std::vector<std::string> names = colmap_detail::param_names(c.model);
+    std::vector<double> params(num_params);
+    for (std::size_t i = 0; i < num_params; ++i) params[i] = parse_finite(r, tok[4 + i], names[i]);
+    c.set_params(params);
     validate_camera_or_fail(r, c);
     if (!cameras.emplace(id, c).second) r.fail("duplicate CAMERA_ID " + std::to_string(id));
   }
   return cameras;
 }
 
-// Checks a POINTS2D line: (X Y POINT3D_ID) triples. hairfab does not keep
-// them, but a malformed line means a damaged file.
-void check_points2d(const LineReader& r, std::string_view line) {
+// A POINTS2D line: (X Y POINT3D_ID) triples. The positions are kept (tracks
+// name them by index); the POINT3D_IDs are checked, not kept: the tracks of
+// points3D.txt say the same.
+std::vector<Eigen::Vector2d> parse_points2d(const LineReader& r, std::string_view line) {
   auto tok = split_tokens(line);
   if (tok.size() % 3 != 0)
     r.fail("POINTS2D line has " + std::to_string(tok.size()) +
            " fields, expected (X Y POINT3D_ID) triples");
+  std::vector<Eigen::Vector2d> points;
+  points.reserve(tok.size() / 3);
   for (std::size_t i = 0; i < tok.size(); i += 3) {
-    parse_finite(r, tok[i], "POINTS2D X");
-    parse_finite(r, tok[i + 1], "POINTS2D Y");
+    const double x = parse_finite(r, tok[i], "POINTS2D X");
+    const double y = parse_finite(r, tok[i + 1], "POINTS2D Y");
     if (r.parse_int(tok[i + 2], "POINT3D_ID") < -1) r.fail("POINT3D_ID must be -1 or an id");
+    points.emplace_back(x, y);
   }
+  return points;
 }
 
-}  // namespace
-
-Scene parse_colmap_text(std::span<const char> cameras_txt, std::span<const char> images_txt,
-                        const std::string& cameras_source, const std::string& images_source) {
-  const auto cameras = parse_cameras(cameras_txt, cameras_source);
-  LineReader r(images_txt, images_source);
-  Scene scene;
+std::vector<ColmapImage> parse_images(std::span<const char> bytes, const std::string& source,
+                                      const std::unordered_map<std::uint32_t, Camera>& cameras,
+                                      const std::string& cameras_source) {
+  LineReader r(bytes, source);
+  std::vector<ColmapImage> images;
   std::unordered_set<std::uint32_t> image_ids;
   std::string_view line;
   while (r.next(line)) {
@@ -189,27 +155,100 @@ Scene parse_colmap_text(std::span<const char> cameras_txt, std::span<const char>
     const std::size_t name_begin = static_cast<std::size_t>(tok[9].data() - line.data());
     std::string_view name = trim(line.substr(name_begin));
 
-    View view;
-    view.camera = cam->second;
-    view.camera.rotation = q.toRotationMatrix();
-    view.camera.translation = Eigen::Vector3d(v[4], v[5], v[6]);
-    view.image_name = std::string(name);
-    validate_camera_or_fail(r, view.camera);
+    ColmapImage image;
+    image.id = image_id;
+    image.view.camera = cam->second;
+    image.view.camera.rotation = q.toRotationMatrix();
+    image.view.camera.translation = Eigen::Vector3d(v[4], v[5], v[6]);
+    image.view.image_name = std::string(name);
+    validate_camera_or_fail(r, image.view.camera);
 
     // The next line belongs to this image whatever it holds; a file that
     // ends right after the image line simply has no observations.
     std::string_view points;
-    if (r.next(points)) check_points2d(r, points);
-    scene.views.push_back(std::move(view));
+    if (r.next(points)) image.points2d = parse_points2d(r, points);
+    images.push_back(std::move(image));
   }
+  return images;
+}
+
+std::vector<ScenePoint> parse_points3d(std::span<const char> bytes, const std::string& source,
+                                       const ColmapImages& images,
+                                       const std::string& images_source) {
+  LineReader r(bytes, source);
+  std::vector<std::pair<std::uint64_t, ScenePoint>> points;
+  std::unordered_set<std::uint64_t> ids;
+  std::string_view line;
+  while (r.next(line)) {
+    if (is_skippable(line)) continue;
+    auto tok = split_tokens(line);
+    if (tok.size() < 8 || tok.size() % 2 != 0)
+      r.fail("expected POINT3D_ID X Y Z R G B ERROR TRACK[] as (IMAGE_ID POINT2D_IDX) pairs, got " +
+             std::to_string(tok.size()) + " fields");
+    const long long id = r.parse_int(tok[0], "POINT3D_ID");
+    if (id < 0) r.fail("POINT3D_ID " + std::to_string(id) + " is negative");
+    if (!ids.insert(std::uint64_t(id)).second)
+      r.fail("duplicate POINT3D_ID " + std::to_string(id));
+    ScenePoint p;
+    p.xyz = Eigen::Vector3d(parse_finite(r, tok[1], "X"), parse_finite(r, tok[2], "Y"),
+                            parse_finite(r, tok[3], "Z"));
+    static constexpr const char* kChannels[3] = {"R", "G", "B"};
+    for (int c = 0; c < 3; ++c) {
+      const long long v = r.parse_int(tok[4 + c], kChannels[c]);
+      if (v < 0 || v > 255)
+        r.fail(std::string(kChannels[c]) + " " + std::to_string(v) + " is outside 0..255");
+      p.rgb[c] = static_cast<std::uint8_t>(v);
+    }
+    p.error = parse_finite(r, tok[7], "ERROR");
+    p.track.reserve((tok.size() - 8) / 2);
+    for (std::size_t i = 8; i < tok.size(); i += 2) {
+      const std::uint32_t image_id = parse_id(r, tok[i], "TRACK IMAGE_ID");
+      const std::uint32_t idx = parse_id(r, tok[i + 1], "TRACK POINT2D_IDX");
+      const auto view = images.view_of(image_id);
+      if (!view)
+        r.fail("TRACK names IMAGE_ID " + std::to_string(image_id) + ", which is not in " +
+               images_source);
+      const auto& points2d = images.points2d(*view);
+      if (idx >= points2d.size())
+        r.fail("TRACK names POINT2D_IDX " + std::to_string(idx) + " of IMAGE_ID " +
+               std::to_string(image_id) + ", which has " + std::to_string(points2d.size()) +
+               " POINTS2D in " + images_source);
+      p.track.push_back({*view, points2d[idx]});
+    }
+    points.emplace_back(std::uint64_t(id), std::move(p));
+  }
+  return colmap_detail::sorted_points(std::move(points));
+}
+
+}  // namespace
+
+Scene parse_colmap_text(std::span<const char> cameras_txt, std::span<const char> images_txt,
+                        std::span<const char> points3d_txt, const std::string& cameras_source,
+                        const std::string& images_source, const std::string& points3d_source) {
+  const auto cameras = parse_cameras(cameras_txt, cameras_source);
+  ColmapImages images(parse_images(images_txt, images_source, cameras, cameras_source));
+  Scene scene;
+  scene.points = parse_points3d(points3d_txt, points3d_source, images, images_source);
+  scene.views = images.take_views();
   return scene;
 }
 
+Scene parse_colmap_text(std::span<const char> cameras_txt, std::span<const char> images_txt,
+                        const std::string& cameras_source, const std::string& images_source) {
+  return parse_colmap_text(cameras_txt, images_txt, std::span<const char>(), cameras_source,
+                           images_source);
+}
+
 Scene read_colmap_text(const std::filesystem::path& dir) {
-  const std::filesystem::path cameras_path = dir / "cameras.txt", images_path = dir / "images.txt";
+  const std::filesystem::path cameras_path = dir / "cameras.txt", images_path = dir / "images.txt",
+                              points_path = dir / "points3D.txt";
   std::vector<char> cameras = read_file_bytes(cameras_path);
   std::vector<char> images = read_file_bytes(images_path);
-  return parse_colmap_text(cameras, images, cameras_path.string(), images_path.string());
+  std::error_code ec;
+  std::vector<char> points;
+  if (std::filesystem::exists(points_path, ec)) points = read_file_bytes(points_path);
+  return parse_colmap_text(cameras, images, points, cameras_path.string(), images_path.string(),
+                           points_path.string());
 }
 
 namespace {
@@ -223,7 +262,10 @@ void append_number(std::string& out, double v) {
 }  // namespace
 
 void write_colmap_text(const Scene& scene, const std::filesystem::path& dir) {
+  const colmap_detail::ColmapLayout layout = colmap_detail::layout_for_writing(scene, " \t\r\n");
   const std::size_t n = scene.views.size();
+  std::size_t observations = 0;
+  for (const auto& p : scene.points) observations += p.track.size();
   std::string cameras =
       "# Camera list with one line of data per camera:\n"
       "#   CAMERA_ID, MODEL, WIDTH, HEIGHT, PARAMS[]\n"
@@ -234,39 +276,17 @@ void write_colmap_text(const Scene& scene, const std::filesystem::path& dir) {
       "#   IMAGE_ID, QW, QX, QY, QZ, TX, TY, TZ, CAMERA_ID, NAME\n"
       "#   POINTS2D[] as (X, Y, POINT3D_ID)\n"
       "# Number of images: " +
-      std::to_string(n) + ", mean observations per image: 0\n";
+      std::to_string(n) + ", mean observations per image: ";
+  append_number(images, n ? double(observations) / double(n) : 0.0);
+  images += '\n';
   for (std::size_t i = 0; i < n; ++i) {
     const View& view = scene.views[i];
     const Camera& c = view.camera;
-    const std::string field = "scene.views[" + std::to_string(i) + "]";
-    try {
-      c.validate();
-    } catch (const InvalidArgument& e) {
-      throw InvalidArgument(field + ".camera", e.what());
-    }
-    if (c.model != CameraModel::kPinhole && c.fx != c.fy)
-      throw InvalidArgument(field + ".camera.fy", std::string(camera_model_name(c.model)) +
-                                                      " has one focal length; fx and fy differ");
-    if (view.image_name.empty() || view.image_name.find_first_of(" \t\r\n") != std::string::npos)
-      throw InvalidArgument(field + ".image_name",
-                            "'" + view.image_name + "' must be non-empty without whitespace");
     const std::string id = std::to_string(i + 1);
 
     cameras += id + " " + std::string(camera_model_name(c.model)) + " " + std::to_string(c.width) +
                " " + std::to_string(c.height);
-    std::vector<double> params;
-    switch (c.model) {
-      case CameraModel::kSimplePinhole:
-        params = {c.fx, c.cx, c.cy};
-        break;
-      case CameraModel::kPinhole:
-        params = {c.fx, c.fy, c.cx, c.cy};
-        break;
-      case CameraModel::kSimpleRadial:
-        params = {c.fx, c.cx, c.cy, c.k1};
-        break;
-    }
-    for (double p : params) {
+    for (double p : c.params()) {
       cameras += ' ';
       append_number(cameras, p);
     }
@@ -281,12 +301,43 @@ void write_colmap_text(const Scene& scene, const std::filesystem::path& dir) {
       images += ' ';
       append_number(images, x);
     }
-    images += " " + id + " " + view.image_name + "\n\n";  // empty POINTS2D line
+    images += " " + id + " " + view.image_name + "\n";
+    bool first = true;
+    for (const auto& p : layout.points2d[i]) {
+      if (!first) images += ' ';
+      first = false;
+      append_number(images, p.pixel.x());
+      images += ' ';
+      append_number(images, p.pixel.y());
+      images += ' ' + std::to_string(p.point3d_id);
+    }
+    images += '\n';
   }
-  const std::string points =
+
+  std::string points =
       "# 3D point list with one line of data per point:\n"
       "#   POINT3D_ID, X, Y, Z, R, G, B, ERROR, TRACK[] as (IMAGE_ID, POINT2D_IDX)\n"
-      "# Number of points: 0, mean track length: 0\n";
+      "# Number of points: " +
+      std::to_string(scene.points.size()) + ", mean track length: ";
+  append_number(points, scene.points.empty()
+                            ? 0.0
+                            : double(observations) / double(scene.points.size()));
+  points += '\n';
+  for (std::size_t j = 0; j < scene.points.size(); ++j) {
+    const ScenePoint& p = scene.points[j];
+    points += std::to_string(j + 1);
+    for (double x : {p.xyz.x(), p.xyz.y(), p.xyz.z()}) {
+      points += ' ';
+      append_number(points, x);
+    }
+    for (std::uint8_t c : p.rgb) points += ' ' + std::to_string(int(c));
+    points += ' ';
+    append_number(points, p.error);
+    for (std::size_t k = 0; k < p.track.size(); ++k)
+      points += ' ' + std::to_string(p.track[k].view + 1) + ' ' +
+                std::to_string(layout.point2d_idx[j][k]);
+    points += '\n';
+  }
 
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
@@ -294,6 +345,24 @@ void write_colmap_text(const Scene& scene, const std::filesystem::path& dir) {
   write_bytes_atomically(dir / "cameras.txt", cameras);
   write_bytes_atomically(dir / "images.txt", images);
   write_bytes_atomically(dir / "points3D.txt", points);
+}
+
+Scene read_colmap_model(const std::filesystem::path& dir) {
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec))
+    throw IoError(dir.string(), "is not a folder (expected a COLMAP model folder)");
+  auto has = [&](const std::filesystem::path& d, const char* name) {
+    std::error_code e;
+    return std::filesystem::is_regular_file(d / name, e);
+  };
+  if (has(dir, "cameras.bin") && has(dir, "images.bin")) return read_colmap_binary(dir);
+  if (has(dir, "cameras.txt") && has(dir, "images.txt")) return read_colmap_text(dir);
+  std::string hint;
+  if (has(dir / "0", "cameras.bin") || has(dir / "0", "cameras.txt"))
+    hint = "; " + (dir / "0").string() + " holds one (COLMAP's sparse/0 layout)";
+  throw IoError(dir.string(),
+                "no COLMAP model: expected cameras.bin and images.bin, or cameras.txt and "
+                "images.txt" + hint);
 }
 
 }  // namespace hairfab::io

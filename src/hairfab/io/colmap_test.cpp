@@ -133,7 +133,10 @@ void expect_io_error(const std::string& cameras, const std::string& images,
 TEST(ColmapText, ErrorsNameFileAndLine) {
   const std::string cam = "1 PINHOLE 640 480 500 500 320 240\n";
   const std::string img = "1 1 0 0 0 0 0 0 1 a.png\n\n";
-  expect_io_error("# c\n1 OPENCV 640 480 500 500 320 240 0 0 0 0\n", img, "OPENCV", 2);
+  expect_io_error("# c\n1 FULL_OPENCV 640 480 500 500 320 240 0 0 0 0 0 0 0 0\n", img,
+                  "camera model FULL_OPENCV is not supported", 2);
+  expect_io_error("1 OPENCV 640 480 500 500 320 240 0 0 0\n", img, "expects 8 parameters", 1);
+  expect_io_error("1 RADIAL 640 480 500 320 240 0 inf\n", img, "k2 is not finite", 1);
   expect_io_error("1 FANCY 640 480 1 2 3\n", img, "unknown camera model 'FANCY'", 1);
   expect_io_error("1 PINHOLE 640 480 500 320 240\n", img, "expects 4 parameters", 1);
   expect_io_error("1 SIMPLE_PINHOLE 640 480 500 320 240 1\n", img, "expects 3 parameters", 1);
