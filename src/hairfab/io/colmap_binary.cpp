@@ -45,7 +45,8 @@ double read_finite(ByteReader& r, const std::string& what) {
 
 void expect_end(const ByteReader& r, std::uint64_t count, const char* records) {
   if (!r.at_end())
-    r.fail(std::to_string(r.remaining()) + " bytes after the last of the " +
+    r.fail(std::to_string(r.remaining()) + (r.remaining() == 1 ? " byte" : " bytes") +
+           " after the last of the " +
            std::to_string(count) + " " + records + " the count announces");
 }
 
