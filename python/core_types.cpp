@@ -434,7 +434,7 @@ float64 copies. The centre of the top-left pixel is (0.5, 0.5).)")
       .def_readwrite("mask_name", &View::mask_name)
       .def("__repr__", [](const View& v) { return "<hairfab.View " + v.image_name + ">"; });
 
-  py::class_<Scene>(m, "Scene", "Calibrated views of one capture (COLMAP text model on disk).")
+  py::class_<Scene>(m, "Scene", "Calibrated views of one capture (a COLMAP model on disk).")
       .def(py::init([](std::vector<View> views) { return Scene{std::move(views)}; }),
            py::arg("views") = std::vector<View>{})
       .def_property(

@@ -1,5 +1,6 @@
 // Reading and writing every strand, mesh, camera and image format
-// (io/strand_io.h, io/mesh_io.h, io/colmap.h, io/image_io.h, io/dir_field.h).
+// (io/strand_io.h, io/mesh_io.h, io/colmap.h, io/colmap_binary.h, io/image_io.h,
+// io/dir_field.h).
 // Paths are str or os.PathLike; the GIL is released while a file is parsed
 // or written.
 #include <pybind11/stl.h>
@@ -10,6 +11,7 @@
 
 #include "bindings.h"
 #include "hairfab/io/colmap.h"
+#include "hairfab/io/colmap_binary.h"
 #include "hairfab/io/dir_field.h"
 #include "hairfab/io/image_io.h"
 #include "hairfab/io/mesh_io.h"
@@ -109,16 +111,32 @@ void bind_io(py::module_& m) {
       "read_colmap",
       [](const fs::path& dir) {
         py::gil_scoped_release release;
-        return io::read_colmap_text(dir);
+        return io::read_colmap_model(dir);
       },
-      py::arg("dir"), "Reads a COLMAP text model (cameras.txt, images.txt) into a Scene.");
+      py::arg("dir"),
+      "Reads a COLMAP model into a Scene: binary (cameras.bin, images.bin) when there, else text "
+      "(cameras.txt, images.txt); points3D too when present.");
   m.def(
       "write_colmap",
       [](const Scene& scene, const fs::path& dir) {
         py::gil_scoped_release release;
         io::write_colmap_text(scene, dir);
       },
-      py::arg("scene"), py::arg("dir"), "Writes cameras.txt, images.txt and an empty points3D.txt into dir.");
+      py::arg("scene"), py::arg("dir"), "Writes the text model cameras.txt, images.txt, points3D.txt into dir.");
+  m.def(
+      "read_colmap_binary",
+      [](const fs::path& dir) {
+        py::gil_scoped_release release;
+        return io::read_colmap_binary(dir);
+      },
+      py::arg("dir"), "Reads a COLMAP binary model (cameras.bin, images.bin, points3D.bin) into a Scene.");
+  m.def(
+      "write_colmap_binary",
+      [](const Scene& scene, const fs::path& dir) {
+        py::gil_scoped_release release;
+        io::write_colmap_binary(scene, dir);
+      },
+      py::arg("scene"), py::arg("dir"), "Writes the binary model cameras.bin, images.bin, points3D.bin into dir.");
 
   m.def(
       "read_image",

@@ -75,6 +75,9 @@ for rig in ring8:8 tpose32:32 dome40:40; do
     check "colmap_poses_$name" 0 "same $n cameras" -- same_model "$D/sparse/0" "$D/txt"
     check "hairfab_reads_colmap_$name" 0 'wrote' -- \
       "$HF" render "$D/strands.data" --scene "$D/txt" --view 0 --spp 1 -o "$T/c.png"
+    check "hairfab_reads_colmap_bin_$name" 0 'wrote' -- \
+      "$HF" render "$D/strands.data" --scene "$D/bin" --view 0 --spp 1 -o "$T/c.png"
+    check "info_colmap_bin_$name" 0 "\"views\": $n" -- "$HF" info --json "$D/bin"
   fi
 done
 

@@ -60,11 +60,12 @@ void print_json_table(const std::string& title, const nlohmann::ordered_json& j)
 int run_info(const InfoOptions& o) {
   const std::filesystem::path path = o.input.path;
   if (!std::filesystem::exists(path)) throw IoError(path.string(), "no such file or folder");
-  // A COLMAP text model folder.
+  // A COLMAP model folder, binary or text.
   if (std::filesystem::is_directory(path)) {
-    Scene scene = io::read_colmap_text(path);
+    Scene scene = io::read_colmap_model(path);
     nlohmann::ordered_json j;
     j["views"] = scene.views.size();
+    j["points"] = scene.points.size();
     nlohmann::ordered_json views = nlohmann::ordered_json::array();
     for (const View& v : scene.views) {
       Eigen::Vector3d c = v.camera.center();
@@ -116,7 +117,7 @@ Command make_info_command() {
   auto opts = std::make_shared<InfoOptions>();
   return {"info", "Print statistics of a strand file, mesh, COLMAP folder or image",
           [opts](CLI::App& app) {
-            opts->input.add(app, "strand file, mesh, COLMAP text folder or image");
+            opts->input.add(app, "strand file, mesh, COLMAP model folder (binary or text) or image");
             app.add_flag("--json", opts->json, "Print JSON instead of a table");
             app.add_option("--kind", opts->kind, "What the file holds (default: detect)")
                 ->check(CLI::IsMember({"auto", "strands", "mesh"}))

@@ -55,8 +55,8 @@ struct CameraFlags {
     app.add_option("--camera", camera, "Camera position x,y,z (looks at --target)");
     app.add_option("--target", target, "Point the --camera looks at (default: the centre)");
     app.add_option("--scene", scene,
-                   "COLMAP text folder (cameras.txt, images.txt): render view --view N with its "
-                   "camera");
+                   "COLMAP model folder (cameras.bin, images.bin or cameras.txt, images.txt): "
+                   "render view --view N with its camera");
   }
 
   // Checks what can be checked before the input is read.
@@ -80,7 +80,7 @@ struct CameraFlags {
               const FramingOptions& framing) const {
     const auto [w, h] = parse_resolution(res);
     if (!scene.empty()) {
-      const Scene sc = io::read_colmap_text(scene);
+      const Scene sc = io::read_colmap_model(scene);
       const std::size_t index = view_index();
       if (index >= sc.views.size())
         throw UsageError("--view: index " + std::to_string(index) + " is out of range, " + scene +

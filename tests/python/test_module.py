@@ -124,6 +124,12 @@ def test_camera_and_scene_round_trip(tmp_path):
     assert len(back) == 2 and back[1].image_name == "b.png"
     assert np.allclose(back[0].camera.K, cam.K) and np.allclose(back[0].camera.R, cam.R, atol=1e-12)
     assert np.allclose(back[0].camera.t, cam.t)
+    hairfab.write_colmap_binary(scene, tmp_path / "bin")
+    for back in (hairfab.read_colmap_binary(tmp_path / "bin"), hairfab.read_colmap(tmp_path / "bin")):
+        assert len(back) == 2 and back[1].image_name == "b.png"
+        assert np.allclose(back[0].camera.K, cam.K) and np.allclose(back[0].camera.t, cam.t)
+    cv = hairfab.Camera("OPENCV", 64, 48, fx=50, fy=51, cx=32, cy=24, k1=-0.1, k2=0.01, p1=1e-3, p2=-2e-3)
+    assert cv.model == "OPENCV" and cv.k2 == 0.01 and cv.p1 == 1e-3 and cv.p2 == -2e-3
 
 
 # ---------------------------------------------------------------- files

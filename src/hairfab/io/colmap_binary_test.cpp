@@ -301,6 +301,39 @@ TEST(ColmapText, Points3DErrorsNameFileAndLine) {
   expect("-2 0 0 0 1 2 3 0.5\n", "negative", 1);
 }
 
+// What a parse that succeeds returns is a usable Scene.
+void expect_valid(const Scene& s) {
+  for (const View& v : s.views) EXPECT_NO_THROW(v.camera.validate());
+  for (const ScenePoint& p : s.points) {
+    EXPECT_TRUE(p.xyz.allFinite());
+    for (const PointObservation& o : p.track) {
+      EXPECT_LT(o.view, s.views.size());
+      EXPECT_TRUE(o.pixel.allFinite());
+    }
+  }
+}
+
+// The text reader's points3D.txt faces the same mutations as its other files.
+TEST(ColmapText, Points3DTruncationsAndBitFlipsGiveOnlyHairfabErrors) {
+  const Scene scene = text_safe(make_scene_with_points());
+  testing::TempDir dir;
+  write_colmap_text(scene, dir.path());
+  const std::string cameras = file_bytes(dir / "cameras.txt"), images = file_bytes(dir / "images.txt"),
+                    points = file_bytes(dir / "points3D.txt");
+  auto parse_points = [&](std::span<const char> b) {
+    expect_valid(parse_colmap_text(as_span(cameras), as_span(images), b));
+  };
+  testing::expect_truncations_are_safe(as_span(points), parse_points);
+  testing::expect_bit_flips_are_safe(as_span(points), parse_points, 1000);
+  // images.txt now carries the POINTS2D the tracks name.
+  testing::expect_bit_flips_are_safe(
+      as_span(images),
+      [&](std::span<const char> b) {
+        expect_valid(parse_colmap_text(as_span(cameras), b, as_span(points)));
+      },
+      1000);
+}
+
 // parse(m) must throw an IoError naming `source`, an offset and `needle`.
 void expect_model_error(const BinaryModel& m, const std::string& source, const std::string& needle) {
   try {
@@ -427,18 +460,6 @@ TEST(ColmapBinary, EveryTruncationIsAnIoError) {
     write_bytes_atomically(dir / "images.bin", std::string_view(images.data(), n));
     EXPECT_THROW(read_colmap_binary(dir.path()), IoError) << n;
     EXPECT_THROW(read_colmap_model(dir.path()), IoError) << n;
-  }
-}
-
-// What a parse that succeeds returns is a usable Scene.
-void expect_valid(const Scene& s) {
-  for (const View& v : s.views) EXPECT_NO_THROW(v.camera.validate());
-  for (const ScenePoint& p : s.points) {
-    EXPECT_TRUE(p.xyz.allFinite());
-    for (const PointObservation& o : p.track) {
-      EXPECT_LT(o.view, s.views.size());
-      EXPECT_TRUE(o.pixel.allFinite());
-    }
   }
 }
 
