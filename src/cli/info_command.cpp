@@ -117,7 +117,7 @@ Command make_info_command() {
   auto opts = std::make_shared<InfoOptions>();
   return {"info", "Print statistics of a strand file, mesh, COLMAP folder or image",
           [opts](CLI::App& app) {
-            opts->input.add(app, "strand file, mesh, COLMAP model folder (binary or text) or image");
+            opts->input.add(app, "strand file, mesh, COLMAP model folder (binary, text) or image");
             app.add_flag("--json", opts->json, "Print JSON instead of a table");
             app.add_option("--kind", opts->kind, "What the file holds (default: detect)")
                 ->check(CLI::IsMember({"auto", "strands", "mesh"}))

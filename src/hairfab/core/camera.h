@@ -124,7 +124,7 @@ struct PointObservation {
 struct ScenePoint {
   Eigen::Vector3d xyz = Eigen::Vector3d::Zero();  // world coordinates
   std::array<std::uint8_t, 3> rgb = {0, 0, 0};    // colour, 8-bit sRGB
-  double error = 0;                    // mean reprojection error, pixels (COLMAP: -1 = unknown)
+  double error = 0;                     // mean reprojection error, pixels (COLMAP: -1 = unknown)
   std::vector<PointObservation> track;  // the views that see it; track length = size()
 };
 

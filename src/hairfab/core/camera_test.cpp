@@ -51,12 +51,13 @@ TEST(Camera, EveryModelRoundTripsOverTheImage) {
   for (CameraModel model : kAllModels) {
     const Camera c = distorted_camera(model);
     c.validate();
-    EXPECT_EQ(c.is_distorted(), model != CameraModel::kPinhole &&
-                                    model != CameraModel::kSimplePinhole);
+    EXPECT_EQ(c.is_distorted(),
+              model != CameraModel::kPinhole && model != CameraModel::kSimplePinhole);
     double worst = 0;
     for (int y = 0; y <= c.height; y += 8)
       for (int x = 0; x <= c.width; x += 8) {
-        const Eigen::Vector2d px(std::min(x + 0.5, c.width - 0.5), std::min(y + 0.5, c.height - 0.5));
+        const Eigen::Vector2d px(std::min(x + 0.5, c.width - 0.5),
+                                 std::min(y + 0.5, c.height - 0.5));
         bool converged = false;
         c.undistort({(px.x() - c.cx) / c.fx, (px.y() - c.cy) / c.fy}, &converged);
         EXPECT_TRUE(converged) << camera_model_name(model) << " at " << px.transpose();

@@ -27,8 +27,8 @@ Image render_checkerboard(const Camera& camera) {
       for (int sy = 0; sy < 4; ++sy)
         for (int sx = 0; sx < 4; ++sx) {
           const Eigen::Vector2d px(x + (sx + 0.5) / 4, y + (sy + 0.5) / 4);
-          sum += checker(camera.undistort({(px.x() - camera.cx) / camera.fx,
-                                           (px.y() - camera.cy) / camera.fy}));
+          sum += checker(camera.undistort(
+              {(px.x() - camera.cx) / camera.fx, (px.y() - camera.cy) / camera.fy}));
         }
       out.at(x, y) = float(sum / 16);
     }
@@ -125,8 +125,7 @@ TEST(Undistort, BarrelCropsPincushionFills) {
 
 TEST(Undistort, RejectsMismatchedImages) {
   const Camera camera = lens(CameraModel::kRadial);
-  EXPECT_THROW(undistort_image(camera, Image(camera.width + 1, camera.height, 1)),
-               InvalidArgument);
+  EXPECT_THROW(undistort_image(camera, Image(camera.width + 1, camera.height, 1)), InvalidArgument);
   Image bad(camera.width, camera.height, 1);
   bad.data.pop_back();
   EXPECT_THROW(undistort_image(camera, bad), InvalidArgument);

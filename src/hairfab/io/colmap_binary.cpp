@@ -36,18 +36,27 @@ constexpr std::size_t kPoint2DBytes = 8 + 8 + 8;
 constexpr std::size_t kMinPoint3DBytes = 8 + 3 * 8 + 3 + 8 + 8;
 constexpr std::size_t kTrackElementBytes = 4 + 4;
 
-double read_finite(ByteReader& r, const std::string& what) {
+// One double that must be finite; "<record> <field> is not finite" names
+// it. The message is built only on failure: these run for every 2D point.
+double read_finite(ByteReader& r, const std::string& record, const char* field) {
   const std::size_t at = r.offset();
-  const double v = r.read<double>(what);
-  if (!std::isfinite(v)) r.fail_at(at, what + " is not finite");
+  const double v = r.read<double>(field);
+  if (!std::isfinite(v)) r.fail_at(at, record + " " + field + " is not finite");
   return v;
+}
+
+// require_elements with "<record> <field>" as the what, built only when the
+// count does not fit.
+void require_count(const ByteReader& r, std::uint64_t count, std::size_t elem_size,
+                   const std::string& record, const char* field) {
+  if (count > r.remaining() / elem_size) r.require_elements(count, elem_size, record + " " + field);
 }
 
 void expect_end(const ByteReader& r, std::uint64_t count, const char* records) {
   if (!r.at_end())
     r.fail(std::to_string(r.remaining()) + (r.remaining() == 1 ? " byte" : " bytes") +
-           " after the last of the " +
-           std::to_string(count) + " " + records + " the count announces");
+           " after the last of the " + std::to_string(count) + " " + records +
+           " the count announces");
 }
 
 std::unordered_map<std::uint32_t, Camera> parse_cameras(std::span<const char> bytes,
@@ -81,7 +90,7 @@ std::unordered_map<std::uint32_t, Camera> parse_cameras(std::span<const char> by
     const std::vector<std::string> names = colmap_detail::param_names(c.model);
     std::array<double, 8> params{};
     for (std::size_t k = 0; k < names.size(); ++k)
-      params[k] = read_finite(r, name + " parameter " + names[k]);
+      params[k] = read_finite(r, name + " parameter", names[k].c_str());
     c.set_params(std::span<const double>(params.data(), names.size()));
     try {
       c.validate();
@@ -112,17 +121,18 @@ std::vector<ColmapImage> parse_images(std::span<const char> bytes, const std::st
       r.fail_at(at, "duplicate image_id " + std::to_string(image.id));
     static constexpr const char* kPose[7] = {"qw", "qx", "qy", "qz", "tx", "ty", "tz"};
     double v[7];
-    for (int k = 0; k < 7; ++k) v[k] = read_finite(r, name + " " + kPose[k]);
+    for (int k = 0; k < 7; ++k) v[k] = read_finite(r, name, kPose[k]);
     Eigen::Quaterniond q(v[0], v[1], v[2], v[3]);
     const double norm = q.norm();
-    if (!(norm > 1e-12)) r.fail_at(at + 4, name + ": quaternion (qw qx qy qz) is zero, not a rotation");
+    if (!(norm > 1e-12))
+      r.fail_at(at + 4, name + ": quaternion (qw qx qy qz) is zero, not a rotation");
     q.coeffs() /= norm;  // COLMAP normalises too
     const std::size_t camera_at = r.offset();
     const std::uint32_t camera_id = r.read<std::uint32_t>("camera_id");
     const auto cam = cameras.find(camera_id);
     if (cam == cameras.end())
-      r.fail_at(camera_at, name + ": camera_id " + std::to_string(camera_id) + " is not in " +
-                               cameras_source);
+      r.fail_at(camera_at,
+                name + ": camera_id " + std::to_string(camera_id) + " is not in " + cameras_source);
     // The name runs to the first NUL; one that does not end in the file
     // would make COLMAP read past it.
     const std::span<const char> rest = bytes.subspan(r.offset());
@@ -135,10 +145,10 @@ std::vector<ColmapImage> parse_images(std::span<const char> bytes, const std::st
     r.skip(name_size + 1, "name");
 
     const std::uint64_t num_points = r.read<std::uint64_t>("num_points2D");
-    r.require_elements(num_points, kPoint2DBytes, name + " num_points2D");
+    require_count(r, num_points, kPoint2DBytes, name, "num_points2D");
     image.points2d.reserve(num_points);
     for (std::uint64_t k = 0; k < num_points; ++k) {
-      const double x = read_finite(r, name + " point2D x"), y = read_finite(r, name + " point2D y");
+      const double x = read_finite(r, name, "point2D x"), y = read_finite(r, name, "point2D y");
       r.read<std::uint64_t>("point3D_id");  // the tracks of points3D.bin say the same
       image.points2d.emplace_back(x, y);
     }
@@ -167,13 +177,13 @@ std::vector<ScenePoint> parse_points3d(std::span<const char> bytes, const std::s
     const std::string name = "point " + std::to_string(id);
     if (!ids.insert(id).second) r.fail_at(at, "duplicate point3D_id " + std::to_string(id));
     ScenePoint p;
-    p.xyz.x() = read_finite(r, name + " x");
-    p.xyz.y() = read_finite(r, name + " y");
-    p.xyz.z() = read_finite(r, name + " z");
+    p.xyz.x() = read_finite(r, name, "x");
+    p.xyz.y() = read_finite(r, name, "y");
+    p.xyz.z() = read_finite(r, name, "z");
     for (int c = 0; c < 3; ++c) p.rgb[c] = r.read<std::uint8_t>("rgb");
-    p.error = read_finite(r, name + " error");
+    p.error = read_finite(r, name, "error");
     const std::uint64_t length = r.read<std::uint64_t>("track_length");
-    r.require_elements(length, kTrackElementBytes, name + " track_length");
+    require_count(r, length, kTrackElementBytes, name, "track_length");
     p.track.reserve(length);
     for (std::uint64_t k = 0; k < length; ++k) {
       const std::size_t element_at = r.offset();
@@ -234,8 +244,8 @@ Scene read_colmap_binary(const std::filesystem::path& dir) {
     return parse_colmap_binary(cameras.bytes(), images.bytes(), cameras_path.string(),
                                images_path.string());
   const MappedFile points(points_path);
-  return parse_colmap_binary(cameras.bytes(), images.bytes(), points.bytes(),
-                             cameras_path.string(), images_path.string(), points_path.string());
+  return parse_colmap_binary(cameras.bytes(), images.bytes(), points.bytes(), cameras_path.string(),
+                             images_path.string(), points_path.string());
 }
 
 void write_colmap_binary(const Scene& scene, const std::filesystem::path& dir) {

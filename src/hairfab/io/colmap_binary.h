@@ -20,8 +20,9 @@
 //                   uint32 image_id, uint32 point2D_idx
 // model_id is COLMAP's CameraModelId (SIMPLE_PINHOLE 0, PINHOLE 1,
 // SIMPLE_RADIAL 2, RADIAL 3, OPENCV 4, OPENCV_FISHEYE 5, FULL_OPENCV 6, ...).
-// COLMAP 3.12+ adds rigs.bin and frames.bin beside these; hairfab reads
-// neither (one camera per image, its own pose, as images.bin still says).
+// COLMAP versions with rigs and frames add rigs.bin and frames.bin beside
+// these; hairfab reads neither (one camera per image, its own pose, which
+// images.bin still holds).
 //
 // Safety: every count is checked against the bytes left (each record's
 // smallest size) before anything is allocated or looped over, a name must

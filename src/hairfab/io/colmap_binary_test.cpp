@@ -91,7 +91,8 @@ void expect_same_scene(const Scene& a, const Scene& b, double rotation_tol, doub
     EXPECT_EQ(ca.height, cb.height);
     const double pa[] = {ca.fx, ca.fy, ca.cx, ca.cy, ca.k1, ca.k2, ca.p1, ca.p2};
     const double pb[] = {cb.fx, cb.fy, cb.cx, cb.cy, cb.k1, cb.k2, cb.p1, cb.p2};
-    for (int k = 0; k < 8; ++k) EXPECT_TRUE(near(pa[k], pb[k])) << k << ": " << pa[k] << " vs " << pb[k];
+    for (int k = 0; k < 8; ++k)
+      EXPECT_TRUE(near(pa[k], pb[k])) << k << ": " << pa[k] << " vs " << pb[k];
     EXPECT_LE((ca.rotation - cb.rotation).cwiseAbs().maxCoeff(), rotation_tol);
     for (int k = 0; k < 3; ++k) EXPECT_TRUE(near(ca.translation[k], cb.translation[k]));
   }
@@ -318,7 +319,8 @@ TEST(ColmapText, Points3DTruncationsAndBitFlipsGiveOnlyHairfabErrors) {
   const Scene scene = text_safe(make_scene_with_points());
   testing::TempDir dir;
   write_colmap_text(scene, dir.path());
-  const std::string cameras = file_bytes(dir / "cameras.txt"), images = file_bytes(dir / "images.txt"),
+  const std::string cameras = file_bytes(dir / "cameras.txt"),
+                    images = file_bytes(dir / "images.txt"),
                     points = file_bytes(dir / "points3D.txt");
   auto parse_points = [&](std::span<const char> b) {
     expect_valid(parse_colmap_text(as_span(cameras), as_span(images), b));
@@ -335,7 +337,8 @@ TEST(ColmapText, Points3DTruncationsAndBitFlipsGiveOnlyHairfabErrors) {
 }
 
 // parse(m) must throw an IoError naming `source`, an offset and `needle`.
-void expect_model_error(const BinaryModel& m, const std::string& source, const std::string& needle) {
+void expect_model_error(const BinaryModel& m, const std::string& source,
+                        const std::string& needle) {
   try {
     parse(m);
     ADD_FAILURE() << "no error; expected '" << needle << "'";
@@ -382,8 +385,8 @@ TEST(ColmapBinary, UnsupportedAndBadFieldsNameFileAndField) {
                      "points3D.bin", "track names image_id 9, which is not in images.bin");
   expect_model_error(with([](BinaryModel& m) { put<std::uint32_t>(m.points, 63, 2); }),
                      "points3D.bin", "point2D_idx 2 of image 1, which has 2 points2D");
-  expect_model_error(with([](BinaryModel& m) { put<double>(m.points, 43, NAN); }),
-                     "points3D.bin", "point 1 error is not finite");
+  expect_model_error(with([](BinaryModel& m) { put<double>(m.points, 43, NAN); }), "points3D.bin",
+                     "point 1 error is not finite");
   // Duplicate ids: the same record twice, the count raised to 2.
   expect_model_error(with([](BinaryModel& m) {
                        m.cameras += m.cameras.substr(8);
@@ -478,7 +481,8 @@ TEST(ColmapBinary, BitFlipsGiveIoErrorsOrValidScenes) {
             try {
               expect_valid(parse(m));
             } catch (const hairfab::Error& e) {
-              if (!dynamic_cast<const IoError*>(&e)) ADD_FAILURE() << "not an IoError: " << e.what();
+              if (!dynamic_cast<const IoError*>(&e))
+                ADD_FAILURE() << "not an IoError: " << e.what();
               throw;
             }
           },

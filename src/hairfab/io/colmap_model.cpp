@@ -108,11 +108,11 @@ ColmapLayout layout_for_writing(const Scene& scene, std::string_view forbidden_i
                                                       " has one focal length; fx and fy differ");
     if (view.image_name.empty() ||
         view.image_name.find_first_of(forbidden_in_names) != std::string::npos)
-      throw InvalidArgument(field + ".image_name",
-                            "'" + view.image_name + "' must be non-empty without " +
-                                (forbidden_in_names.find(' ') != std::string_view::npos
-                                     ? "whitespace"
-                                     : "NUL characters"));
+      throw InvalidArgument(
+          field + ".image_name",
+          "'" + view.image_name + "' must be non-empty without " +
+              (forbidden_in_names.find(' ') != std::string_view::npos ? "whitespace"
+                                                                      : "NUL characters"));
   }
   ColmapLayout layout;
   layout.points2d.resize(n);
@@ -127,8 +127,9 @@ ColmapLayout layout_for_writing(const Scene& scene, std::string_view forbidden_i
       const PointObservation& o = p.track[k];
       const std::string element = field + ".track[" + std::to_string(k) + "]";
       if (o.view >= n)
-        throw InvalidArgument(element + ".view", "is " + std::to_string(o.view) + " but the scene has " +
-                                                     std::to_string(n) + " views");
+        throw InvalidArgument(
+            element + ".view",
+            "is " + std::to_string(o.view) + " but the scene has " + std::to_string(n) + " views");
       if (!o.pixel.allFinite()) throw InvalidArgument(element + ".pixel", "must be finite");
       auto& image_points = layout.points2d[o.view];
       layout.point2d_idx[j].push_back(static_cast<std::uint32_t>(image_points.size()));
