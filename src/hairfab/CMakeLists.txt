@@ -18,10 +18,18 @@ hairfab_add_layer(strands PUBLIC_DEPS hairfab::spatial TEST_DEPS hairfab::io)
 # they get CGAL's flags (-frounding-math) too.
 hairfab_add_layer(geometry PUBLIC_DEPS hairfab::spatial PRIVATE_DEPS CGAL::CGAL
                   TEST_DEPS CGAL::CGAL)
+# 2D orientation fields (structure tensor; later the oriented filter bank
+# and pyramid of multi-view stereo), on OpenCV's filters.
+hairfab_add_layer(orient PUBLIC_DEPS hairfab::core PRIVATE_DEPS ${OpenCV_LIBS})
+target_include_directories(hairfab_orient SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 hairfab_add_layer(render PUBLIC_DEPS hairfab::strands PRIVATE_DEPS hairfab::io embree)
 hairfab_add_layer(printable PUBLIC_DEPS hairfab::geometry hairfab::strands
                   PRIVATE_DEPS CGAL::CGAL Open3D::Open3D OpenVDB::openvdb
                   TEST_DEPS hairfab::io CGAL::CGAL)
+# Stylization (Echevarria et al. 2014): the 2D filter today, the mesh side
+# next.
+hairfab_add_layer(stylize PUBLIC_DEPS hairfab::orient PRIVATE_DEPS ${OpenCV_LIBS})
+target_include_directories(hairfab_stylize SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 
 # The layer order of docs/architecture.md holds: no file includes a layer
 # above its own (and the checker itself is shown to catch a violation).

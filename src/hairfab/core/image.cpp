@@ -1,6 +1,10 @@
 #include "hairfab/core/image.h"
 
+#include <algorithm>
 #include <cmath>
+#include <string>
+
+#include "hairfab/util/error.h"
 
 namespace hairfab {
 
@@ -11,6 +15,28 @@ float srgb_to_linear(float v) {
 float linear_to_srgb(float v) {
   if (v <= 0.f) return 0.f;
   return v <= 0.0031308f ? 12.92f * v : 1.055f * std::pow(v, 1.f / 2.4f) - 0.055f;
+}
+
+void require_same_size(const Image& image, const Image& other, const char* name, int channels) {
+  if (image.empty() || image.width <= 0 || image.height <= 0) throw InvalidArgument("image", "is empty");
+  if (other.width != image.width || other.height != image.height || other.channels != channels)
+    throw InvalidArgument(name, "must be " + std::to_string(image.width) + "x" + std::to_string(image.height) +
+                                    " with " + std::to_string(channels) + " channel(s), got " +
+                                    std::to_string(other.width) + "x" + std::to_string(other.height) + " with " +
+                                    std::to_string(other.channels));
+}
+
+void sample_bilinear(const Image& image, float x, float y, float* out) {
+  const float cx = std::clamp(x, 0.f, float(image.width - 1));
+  const float cy = std::clamp(y, 0.f, float(image.height - 1));
+  const int x0 = std::min(int(cx), image.width - 1), y0 = std::min(int(cy), image.height - 1);
+  const int x1 = std::min(x0 + 1, image.width - 1), y1 = std::min(y0 + 1, image.height - 1);
+  const float ax = cx - float(x0), ay = cy - float(y0);
+  for (int c = 0; c < image.channels; ++c) {
+    const float top = (1 - ax) * image.at(x0, y0, c) + ax * image.at(x1, y0, c);
+    const float bottom = (1 - ax) * image.at(x0, y1, c) + ax * image.at(x1, y1, c);
+    out[c] = (1 - ay) * top + ay * bottom;
+  }
 }
 
 }  // namespace hairfab

@@ -25,6 +25,16 @@ struct Image {
   bool empty() const { return data.empty(); }
 };
 
+// Bilinear sample of every channel at (x, y) in index space (the centre of
+// pixel (i, j) at (i, j)), clamped to the image: out[c] for c < channels.
+// The image must not be empty.
+void sample_bilinear(const Image& image, float x, float y, float* out);
+
+// Throws InvalidArgument naming `name` unless `other` has `image`'s width
+// and height and `channels` channels (a guide, tensor or mask image), or
+// `image` is empty.
+void require_same_size(const Image& image, const Image& other, const char* name, int channels);
+
 // sRGB transfer functions (IEC 61966-2-1).
 float srgb_to_linear(float v);
 float linear_to_srgb(float v);

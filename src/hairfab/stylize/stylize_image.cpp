@@ -1,0 +1,104 @@
+#include "hairfab/stylize/stylize_image.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "hairfab/core/color_space.h"
+#include "hairfab/util/error.h"
+#include "hairfab/util/options.h"
+#include "hairfab/util/parallel.h"
+
+namespace hairfab {
+namespace {
+
+constexpr float kTwoPi = 6.28318530717959f;
+constexpr int kValueChannel = 3;  // of the (cos 2 pi H, sin 2 pi H, S, V) image
+
+Eigen::Vector3f rgb_at(const Image& image, int x, int y) {
+  if (image.channels < 3) return Eigen::Vector3f::Constant(image.at(x, y, 0));
+  return {image.at(x, y, 0), image.at(x, y, 1), image.at(x, y, 2)};
+}
+
+// RGB -> (cos 2 pi H, sin 2 pi H, S, V).
+Image to_hue_circle(const Image& rgb) {
+  Image out(rgb.width, rgb.height, 4);
+  parallel_for(0, std::size_t(rgb.height), [&](std::size_t y) {
+    for (int x = 0; x < rgb.width; ++x) {
+      const Eigen::Vector3f hsv = rgb_to_hsv(rgb_at(rgb, x, int(y)));
+      out.at(x, int(y), 0) = std::cos(kTwoPi * hsv.x());
+      out.at(x, int(y), 1) = std::sin(kTwoPi * hsv.x());
+      out.at(x, int(y), 2) = hsv.y();
+      out.at(x, int(y), 3) = hsv.z();
+    }
+  });
+  return out;
+}
+
+// Back to RGB into `out` (channels >= 3), the hue from the filtered circle.
+void from_hue_circle(const Image& circle, Image& out) {
+  parallel_for(0, std::size_t(circle.height), [&](std::size_t y) {
+    for (int x = 0; x < circle.width; ++x) {
+      float h = std::atan2(circle.at(x, int(y), 1), circle.at(x, int(y), 0)) / kTwoPi;
+      if (h < 0.f) h += 1.f;
+      const Eigen::Vector3f rgb = hsv_to_rgb({h, std::clamp(circle.at(x, int(y), 2), 0.f, 1.f),
+                                              std::max(circle.at(x, int(y), 3), 0.f)});
+      for (int c = 0; c < 3; ++c) out.at(x, int(y), c) = rgb[c];
+    }
+  });
+}
+
+}  // namespace
+
+Image stylize_image(const Image& rgb, const StylizeImageOptions& options, const Image* mask, Report* report) {
+  validate_fields(options, "stylize");
+  if (rgb.empty() || rgb.width <= 0 || rgb.height <= 0 || rgb.channels <= 0)
+    throw InvalidArgument("image", "is empty");
+  if (mask) require_same_size(rgb, *mask, "mask", 1);
+  Image out(rgb.width, rgb.height, rgb.channels == 4 ? 4 : 3);
+  for (int y = 0; y < rgb.height; ++y)
+    for (int x = 0; x < rgb.width; ++x) {
+      const Eigen::Vector3f c = rgb_at(rgb, x, y);
+      for (int k = 0; k < 3; ++k) out.at(x, y, k) = c[k];
+      if (rgb.channels == 4) out.at(x, y, 3) = rgb.at(x, y, 3);
+    }
+  Image circle = to_hue_circle(out);
+  Image tensor;
+  for (int i = 0; i < options.iterations; ++i) {
+    const std::string n = std::to_string(i + 1);
+    {
+      ScopedStage stage(report, "tensor_" + n);
+      // The structure of the current (already smoothed) colors.
+      Image current = out;
+      if (i > 0) from_hue_circle(circle, current);
+      tensor = structure_tensor(current, options.tensor);
+    }
+    {
+      ScopedStage stage(report, "lic_" + n);
+      circle = line_integral_convolution(circle, tensor, options.lic, mask);
+    }
+    {
+      ScopedStage stage(report, "shock_" + n);
+      circle = shock_filter(circle, kValueChannel, tensor, options.shock, mask);
+    }
+  }
+  if (options.antialias_sigma_px > 0) {
+    ScopedStage stage(report, "antialias");
+    LicOptions antialias = options.lic;
+    antialias.sigma_t = options.antialias_sigma_px;
+    antialias.adapt_to_anisotropy = false;
+    circle = line_integral_convolution(circle, tensor, antialias, mask);
+  }
+  Image result = out;
+  from_hue_circle(circle, result);
+  // Outside the mask the input stays (the filters left the circle there
+  // as it was, but the HSV round trip need not be exact for grays).
+  if (mask)
+    for (int y = 0; y < rgb.height; ++y)
+      for (int x = 0; x < rgb.width; ++x)
+        if (!(mask->at(x, y) > 0.5f))
+          for (int k = 0; k < 3; ++k) result.at(x, y, k) = out.at(x, y, k);
+  return result;
+}
+
+}  // namespace hairfab
