@@ -32,7 +32,7 @@ const Strands& generated_10k() {
 
 const Strands* sintel() { return bench::shared_strands("sintel.tfx"); }
 
-void run(benchmark::State& state, PrintableMethod method, const Strands* strands) {
+void run(benchmark::State& state, PrintableMethod method, const Strands* strands, int wrap_blocks = 2) {
   set_log_level(LogLevel::kWarning);
   if (!strands) {
     state.SkipWithError("shared data not found");
@@ -40,6 +40,7 @@ void run(benchmark::State& state, PrintableMethod method, const Strands* strands
   }
   PrintableOptions options;
   options.method = method;
+  options.wrap.blocks = wrap_blocks;
   PrintableReport report;
   for (auto _ : state) {
     TriMesh mesh = make_printable(*strands, nullptr, options, &report);
@@ -52,6 +53,8 @@ void run(benchmark::State& state, PrintableMethod method, const Strands* strands
 void BM_Generated10k(benchmark::State& state, PrintableMethod method) {
   run(state, method, &generated_10k());
 }
+// The wrap in one piece (wrap.blocks = 1): what the parallel halves save.
+void BM_Generated10kOneWrap(benchmark::State& state) { run(state, PrintableMethod::kWrap, &generated_10k(), 1); }
 void BM_Sintel(benchmark::State& state, PrintableMethod method) { run(state, method, sintel()); }
 
 BENCHMARK_CAPTURE(BM_Generated10k, voxel_baseline, PrintableMethod::kVoxel)
@@ -59,6 +62,7 @@ BENCHMARK_CAPTURE(BM_Generated10k, voxel_baseline, PrintableMethod::kVoxel)
 BENCHMARK_CAPTURE(BM_Generated10k, chen, PrintableMethod::kChen)->Unit(benchmark::kSecond)->Iterations(1);
 BENCHMARK_CAPTURE(BM_Generated10k, wrap, PrintableMethod::kWrap)->Unit(benchmark::kSecond)->Iterations(1);
 BENCHMARK_CAPTURE(BM_Generated10k, sdf, PrintableMethod::kSdf)->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK(BM_Generated10kOneWrap)->Unit(benchmark::kSecond)->Iterations(1);
 BENCHMARK_CAPTURE(BM_Sintel, chen, PrintableMethod::kChen)->Unit(benchmark::kSecond)->Iterations(1);
 BENCHMARK_CAPTURE(BM_Sintel, wrap, PrintableMethod::kWrap)->Unit(benchmark::kSecond)->Iterations(1);
 

@@ -8,6 +8,7 @@
 #include "hairfab/geometry/printability.h"
 #include "hairfab/printable/make_printable.h"
 #include "hairfab/printable/metrics.h"
+#include "hairfab/stylize/stylize_image.h"
 
 namespace hairfab::python {
 
@@ -53,6 +54,41 @@ void bind_pipelines(py::module_& m) {
       py::arg("mesh"),
       "The checks of a print service (closed, manifold, oriented, no self-intersections, wall thickness at "
       "print size) as a dict with 'printable' (geometry/printability.h).");
+
+  register_options("stylize_image", {option_group<StylizeImageOptions>()});
+  m.def(
+      "stylize_image",
+      [](py::handle image, py::object mask, py::kwargs kwargs) {
+        StylizeImageOptions options;
+        apply_options(options, group_json(split_kwargs(kwargs), ""), "");
+        const Image input = array_to_image(image, "image");
+        std::optional<Image> m;
+        if (!mask.is_none()) m = array_to_image(mask, "mask");
+        Image out;
+        {
+          py::gil_scoped_release release;
+          out = stylize_image(input, options, m ? &*m : nullptr);
+        }
+        return image_to_array(std::move(out));
+      },
+      py::arg("image"), py::arg("mask") = py::none(),
+      "Echevarria et al. 2014's 2D stylization (structure tensor, flow-guided LIC, shock filter; "
+      "stylize/stylize_image.h) of an (H, W, 3) float image in [0, 1]; mask: (H, W), > 0.5 = hair. "
+      "Options: hairfab.options('stylize_image') (iterations=2, lic={'sigma_t': 6}, ...).");
+  m.def(
+      "orientation_map",
+      [](py::handle image, double sigma_d) {
+        const Image input = array_to_image(image, "image");
+        Image out;
+        {
+          py::gil_scoped_release release;
+          out = orientation_map(structure_tensor(input, {.sigma_d = sigma_d}));
+        }
+        return image_to_array(std::move(out));
+      },
+      py::arg("image"), py::arg("sigma_d") = 4.0,
+      "(H, W, 3) orientation map (angle in [0, pi) counter-clockwise on screen, anisotropy, valid) of the "
+      "smoothed structure tensor (orient/structure_tensor.h), the layout of capture's orientation maps.");
 
   register_options("compare", {option_group<FidelityOptions>()});
   m.def(

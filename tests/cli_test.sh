@@ -209,6 +209,19 @@ check render_unknown_camera_model 1 'FISHEYE' -- "$HF" render "$T/phead.obj" --s
 check render_scene_view 0 'wrote' -- "$HF" render "$T/phead.obj" --scene "$T/scene" --view 0 -o "$T/s.png"
 check render_scene_bad_view 2 'out of range' -- "$HF" render "$T/phead.obj" --scene "$T/scene" --view 3 -o "$T/s.png"
 
+# stylize-image: the 2D filter on a render, with its mask; the orientation map
+# is a 3-channel EXR; bad input gets a message naming it.
+check stylize_image 0 'wrote .*st.png' -- "$HF" stylize-image "$T/r.png" --mask "$T/r_mask.png" --iterations 2 \
+  --orientation "$T/st_orient.exr" --report "$T/st.json" -o "$T/st.png"
+check stylize_image_size 0 '"width": 64' -- "$HF" info --json "$T/st.png"
+check stylize_image_orient 0 '"channels": 3' -- "$HF" info --json "$T/st_orient.exr"
+check stylize_image_report 0 '"lic_2"' -- cat "$T/st.json"
+check stylize_image_set 0 'wrote' -- "$HF" stylize-image "$T/r.png" --set lic.sigma_t=4 --set shock.radius=2 -o "$T/st2.png"
+check stylize_image_bad_set 2 'lic.sigma_t must be in \[0, 200\], got -1' -- "$HF" stylize-image "$T/r.png" --set lic.sigma_t=-1 -o "$T/x.png"
+check stylize_image_bad_iterations 2 'iterations' -- "$HF" stylize-image "$T/r.png" --iterations 0 -o "$T/x.png"
+check stylize_image_missing 1 'nope.png' -- "$HF" stylize-image "$T/nope.png" -o "$T/x.png"
+check stylize_image_mask_size 2 'mask' -- "$HF" stylize-image "$T/r.png" --mask "$T/rp.png" -o "$T/x.png"
+
 if [ -n "$DATA" ] && [ -d "$DATA" ]; then
   for f in harolongo.data sintel.tfx ratboy_mohawk.tfx testhair1.tfx Bangs_100.data Bangs_100.hair \
            Bangs_100.bin Bangs_100_ascii.ply Bangs_100_binary.ply Bangs_head.ply sintel_head.obj wig_head.obj; do

@@ -382,3 +382,33 @@ def test_log_level_and_progress():
     hairfab.set_progress(False)
     with pytest.raises(hairfab.InvalidArgument, match="level"):
         hairfab.set_log_level("loud")
+
+
+# ---------------------------------------------------------------- stylization
+
+
+def test_stylize_image_smooths_along_the_stripes_and_keeps_the_mask_out():
+    rng = np.random.default_rng(4)
+    y = np.arange(64)[:, None] * np.ones((1, 64))
+    clean = 0.5 + 0.3 * np.sin(2 * np.pi * y / 16)
+    noisy = np.clip(clean + rng.normal(0, 0.1, clean.shape), 0, 1)
+    image = np.repeat(noisy[:, :, None], 3, axis=2).astype(np.float32)
+    mask = np.zeros((64, 64), np.float32)
+    mask[:, :40] = 1
+    out = hairfab.stylize_image(image, mask, iterations=2, lic={"sigma_t": 8})
+    assert out.shape == image.shape
+    # Noise along the rows (the hair's direction) drops inside the mask;
+    # outside it the image is untouched.
+    assert out[8:56, 8:32, 0].std(axis=1).mean() < 0.5 * image[8:56, 8:32, 0].std(axis=1).mean()
+    np.testing.assert_array_equal(out[:, 40:], image[:, 40:])
+    with pytest.raises(hairfab.InvalidArgument):
+        hairfab.stylize_image(image, iterations=0)
+    assert "lic.sigma_t" in [o["path"] for o in hairfab.options("stylize_image")]
+
+
+def test_orientation_map_of_vertical_stripes_is_half_pi():
+    x = np.arange(48)[None, :] * np.ones((48, 1))
+    image = (0.5 + 0.4 * np.sin(2 * np.pi * x / 8)).astype(np.float32)
+    o = hairfab.orientation_map(image)
+    assert o.shape == (48, 48, 3)
+    assert abs(o[24, 24, 0] - np.pi / 2) < 0.02 and o[24, 24, 1] > 0.9 and o[24, 24, 2] == 1

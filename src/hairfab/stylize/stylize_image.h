@@ -8,9 +8,13 @@
 //   2. line integral convolution along the tangents (eqs. 3-4, sigma_t = 10),
 //   3. the shock filter along the gradients (LoG of V, r = sigma_g = 3),
 // in HSV, each channel filtered on its own (eq. 4 "to each HSV channel
-// independently"). Ours, where the paper is silent: hue is an angle, so it
-// is filtered as (cos 2 pi H, sin 2 pi H) and read back with atan2 (a plain
-// average of hues 0.95 and 0.05 would be cyan, 0.5, instead of red); the
+// independently"). Ours, where the paper is silent: hue is an angle and is
+// undefined for grays, so hue and saturation are filtered together as the
+// chroma point (S cos 2 pi H, S sin 2 pi H) and read back with atan2 and the
+// radius (a plain average of hues 0.95 and 0.05 would be cyan, 0.5, instead
+// of red; an unweighted angle average of brown hair and the blue backdrop
+// seen through it came out magenta, where the chroma average is a dark
+// grayish brown, as a blur in RGB would give); the
 // final antialiasing step the paper mentions is one more LIC pass with
 // sigma_t = antialias_sigma_px and no anisotropy adaptation (Kyprianidis &
 // Kang's final flow-guided smoothing). With a mask only hair pixels change
