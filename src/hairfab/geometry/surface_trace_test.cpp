@@ -59,12 +59,13 @@ TriMesh make_cylinder(int segs, int rings) {
   return m;
 }
 
-// The face of a planar (z = 0) mesh containing p, with its barycentrics.
-SurfacePoint locate_flat(const TriMesh& m, const Vec3f& p) {
+// A face whose plane holds p (to 1e-5) and whose triangle contains it.
+SurfacePoint locate_planar(const TriMesh& m, const Vec3f& p) {
   for (std::uint32_t f = 0; f < m.num_faces(); ++f) {
-    const Vec3f a = m.positions[m.faces[f][0]], b = m.positions[m.faces[f][1]], c = m.positions[m.faces[f][2]];
-    const float area = (b - a).cross(c - a).z();
-    const float l0 = (c - b).cross(p - b).z() / area, l1 = (a - c).cross(p - c).z() / area;
+    const Vec3f A = m.positions[m.faces[f][0]], B = m.positions[m.faces[f][1]], C = m.positions[m.faces[f][2]];
+    const Vec3f n = (B - A).cross(C - A);
+    if (std::abs((p - A).dot(n.normalized())) > 1e-5f) continue;
+    const float l0 = (C - B).cross(p - B).dot(n) / n.squaredNorm(), l1 = (A - C).cross(p - C).dot(n) / n.squaredNorm();
     const float l2 = 1.f - l0 - l1;
     if (l0 >= 0 && l1 >= 0 && l2 >= 0) return {f, Vec3f(l0, l1, l2)};
   }
@@ -97,7 +98,7 @@ TEST(SurfaceTrace, FlatGridInsideEndsAtStartPlusDistanceTimesDirection) {
     const float a = 2.f * float(M_PI) * u(rng);
     const Vec3f t(std::cos(a), std::sin(a), 0.f);
     const float d = 0.28f * u(rng);  // stays inside [0.02, 0.98]^2
-    const SurfaceStep step = trace_on_surface(m, topo, locate_flat(m, p), t, d);
+    const SurfaceStep step = trace_on_surface(m, topo, locate_planar(m, p), t, d);
     ASSERT_EQ(step.stop, StopReason::kDistance);
     EXPECT_FLOAT_EQ(step.travelled, d);
     EXPECT_LT((position(m, step.end) - (p + d * t)).norm(), 1e-5f) << "trial " << trial;
@@ -111,7 +112,7 @@ TEST(SurfaceTrace, FlatGridStopsAtTheBoundary) {
   const TriMesh m = make_flat_grid(12, 0.3f);
   const MeshTopology topo(m);
   const Vec3f p(0.4f, 0.45f, 0.f), t = Vec3f(0.8f, 0.6f, 0.f);
-  const SurfaceStep step = trace_on_surface(m, topo, locate_flat(m, p), t, 2.f);
+  const SurfaceStep step = trace_on_surface(m, topo, locate_planar(m, p), t, 2.f);
   EXPECT_EQ(step.stop, StopReason::kBoundary);
   EXPECT_NEAR(step.travelled, 0.6f / 0.8f, 1e-5f);  // reaches x = 1 first
   const Vec3f e = position(m, step.end);
@@ -151,18 +152,7 @@ TEST(SurfaceTrace, ClosedPathAroundACylinderReturnsToStart) {
   // Start inside a quad at z = 0.37, direction around the axis (+phi).
   const float a = 2.f * float(M_PI) * 0.5f / float(segs);
   const Vec3f p(std::cos(a) * std::cos(float(M_PI) / segs), std::sin(a) * std::cos(float(M_PI) / segs), 0.37f);
-  SurfacePoint sp{};
-  float best = std::numeric_limits<float>::infinity();
-  for (std::uint32_t f = 0; f < m.num_faces(); ++f) {  // nearest face centroid
-    const Vec3f c = position(m, {f, Vec3f(1.f / 3, 1.f / 3, 1.f / 3)});
-    if ((c - p).norm() < best) best = (c - p).norm(), sp.face = f;
-  }
-  // Barycentrics of p in that (planar) face.
-  const Vec3f A = m.positions[m.faces[sp.face][0]], B = m.positions[m.faces[sp.face][1]],
-              C = m.positions[m.faces[sp.face][2]];
-  const Vec3f n = (B - A).cross(C - A);
-  sp.bary = Vec3f((C - B).cross(p - B).dot(n), (A - C).cross(p - C).dot(n), 0.f) / n.squaredNorm();
-  sp.bary[2] = 1.f - sp.bary[0] - sp.bary[1];
+  const SurfacePoint sp = locate_planar(m, p);
   const Vec3f x = position(m, sp);
   const Vec3f t(-std::sin(a), std::cos(a), 0.f);
   const double perimeter = 2.0 * segs * std::sin(M_PI / segs);  // of the polygon
@@ -180,15 +170,7 @@ TEST(SurfaceTrace, CubeEdgeUnfoldsWithTheSameAngle) {
   const MeshTopology topo(m);
   // Face x = 1 is triangles {1, 3, 5} and {3, 7, 5}; start at (1, 0.5, 0.3).
   const Vec3f p(1.f, 0.5f, 0.3f);
-  SurfacePoint sp{};
-  for (std::uint32_t f = 0; f < m.num_faces(); ++f) {
-    const Face& t = m.faces[f];
-    if (m.positions[t[0]].x() != 1.f || m.positions[t[1]].x() != 1.f || m.positions[t[2]].x() != 1.f) continue;
-    const Vec3f A = m.positions[t[0]], B = m.positions[t[1]], C = m.positions[t[2]];
-    const Vec3f n = (B - A).cross(C - A);
-    const Vec3f l((C - B).cross(p - B).dot(n) / n.squaredNorm(), (A - C).cross(p - C).dot(n) / n.squaredNorm(), 0.f);
-    if (l[0] >= 0 && l[1] >= 0 && l[0] + l[1] <= 1) sp = {f, Vec3f(l[0], l[1], 1.f - l[0] - l[1])};
-  }
+  const SurfacePoint sp = locate_planar(m, p);
   ASSERT_NEAR(position(m, sp).z(), 0.3f, 1e-6f);
   // (0, 0.8, 0.6) reaches the edge y = 1 after 0.625 at z = 0.675, then
   // continues on face y = 1 as (-0.8, 0, 0.6): 0.8 to the edge, 0.6 along it.
