@@ -232,7 +232,7 @@ SurfaceStep trace_on_surface(const TriMesh& mesh, const MeshTopology& topology, 
       for (int i = 0; i < 3; ++i) {
         if ((i == entry && !allow_entry) || !(db[i] < 0)) continue;
         const double s = std::max(b[i], 0.0) / -db[i];
-        if (s < best_s || (s == best_s && db[i] < db[best])) best = i, best_s = s;
+        if (s < best_s || (best >= 0 && s == best_s && db[i] < db[best])) best = i, best_s = s;
       }
       return std::pair{best, best_s};
     };

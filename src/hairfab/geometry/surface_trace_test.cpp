@@ -123,8 +123,10 @@ TEST(SurfaceTrace, FlatGridStopsAtTheBoundary) {
 }
 
 // Icosphere level 4: edges ~0.063 rad. The developed straight path is a
-// polyhedral geodesic; its distance from the great circle and its angle
-// error stay within a fraction of an edge (measured: ~1e-3, bound 1e-2).
+// polyhedral geodesic, not the great circle: over 1.5 rad it drifts off the
+// great circle's plane by up to 8.4e-3 (measured over these 10 traces, about
+// 0.13 edge) and its angle differs from d by < 1e-3 (the inscribed mesh is
+// slightly smaller than the sphere). Bounds: 1.5e-2 off-plane, 3e-3 in angle.
 TEST(SurfaceTrace, SphereFollowsTheGreatCircle) {
   const TriMesh m = testing::make_icosphere(1.f, 4);
   const MeshTopology topo(m);
@@ -141,9 +143,9 @@ TEST(SurfaceTrace, SphereFollowsTheGreatCircle) {
     EXPECT_FLOAT_EQ(step.travelled, d);
     const Vec3f e = position(m, step.end).normalized();
     const Vec3f plane = x.cross(t).normalized();
-    EXPECT_LT(std::abs(e.dot(plane)), 1e-2f) << "off the great circle";
+    EXPECT_LT(std::abs(e.dot(plane)), 1.5e-2f) << "off the great circle";
     const float angle = std::atan2(x.normalized().cross(e).norm(), x.normalized().dot(e));
-    EXPECT_NEAR(angle, d, 1e-2f);
+    EXPECT_NEAR(angle, d, 3e-3f);
   }
 }
 
@@ -207,7 +209,7 @@ TEST(SurfaceTrace, FieldFollowingMeridiansStaysOnOneMeridian) {
     float z_prev = x0.z(), dz0 = 0.f;
     for (std::size_t k = 1; k < tr.points.size(); ++k) {
       const Vec3f x = position(m, tr.points[k]);
-      EXPECT_LT(std::abs(x.normalized().dot(plane)), 1e-2f) << "step " << k;
+      EXPECT_LT(std::abs(x.normalized().dot(plane)), 1.5e-2f) << "step " << k;  // as above
       EXPECT_NEAR(tr.distances[k], float(double(k) * h), 1e-4f);
       // Every step goes the same way along the meridian (sign-aligned field).
       const float dz = x.z() - z_prev;
