@@ -26,6 +26,11 @@ void require_same_size(const Image& image, const Image& other, const char* name,
                                     std::to_string(other.channels));
 }
 
+bool in_mask(const Image* mask, int width, int height, float x, float y) {
+  if (!(x >= 0.f && y >= 0.f && x <= float(width - 1) && y <= float(height - 1))) return false;
+  return !mask || mask->at(int(x + 0.5f), int(y + 0.5f)) > 0.5f;
+}
+
 void sample_bilinear(const Image& image, float x, float y, float* out) {
   const float cx = std::clamp(x, 0.f, float(image.width - 1));
   const float cy = std::clamp(y, 0.f, float(image.height - 1));

@@ -35,6 +35,11 @@ void sample_bilinear(const Image& image, float x, float y, float* out);
 // `image` is empty.
 void require_same_size(const Image& image, const Image& other, const char* name, int channels);
 
+// Whether (x, y) in index space lies within a width x height image and,
+// with a mask (1 channel, that size), on a pixel whose mask is > 0.5: where
+// a filter guided by a hair mask may sample.
+bool in_mask(const Image* mask, int width, int height, float x, float y);
+
 // sRGB transfer functions (IEC 61966-2-1).
 float srgb_to_linear(float v);
 float linear_to_srgb(float v);

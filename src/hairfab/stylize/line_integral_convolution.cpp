@@ -20,10 +20,7 @@ Image line_integral_convolution(const Image& image, const Image& tensor, const L
   if (!(options.sigma_t > 0)) return image;
   const int w = image.width, h = image.height, nc = image.channels;
   const float step = float(options.step_px);
-  auto inside = [&](float x, float y) {
-    if (x < 0.f || y < 0.f || x > float(w - 1) || y > float(h - 1)) return false;
-    return !mask || mask->at(int(x + 0.5f), int(y + 0.5f)) > 0.5f;
-  };
+  auto inside = [&](float x, float y) { return in_mask(mask, w, h, x, y); };
   Image out = image;
   parallel_for(0, std::size_t(h), [&](std::size_t row) {
     const int y0 = int(row);

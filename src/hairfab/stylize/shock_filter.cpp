@@ -33,10 +33,7 @@ Image shock_filter(const Image& image, int value_channel, const Image& tensor, c
 
   const int steps = int(std::ceil(options.radius));
   const float step = float(options.radius) / float(steps);
-  auto hair = [&](float x, float y) {
-    if (x < 0.f || y < 0.f || x > float(w - 1) || y > float(h - 1)) return false;
-    return !mask || mask->at(int(x + 0.5f), int(y + 0.5f)) > 0.5f;
-  };
+  auto hair = [&](float x, float y) { return in_mask(mask, w, h, x, y); };
   Image out = image;
   parallel_for(0, std::size_t(h), [&](std::size_t row) {
     const int y0 = int(row);
