@@ -53,16 +53,7 @@ Image undistort_image(const Camera& camera, const Image& image, float fill) {
           // (centre of pixel i at i), where bilinear weights are plain fractions.
           const double sx = camera.fx * d.x() + camera.cx, sy = camera.fy * d.y() + camera.cy;
           if (!(sx >= 0 && sx <= w && sy >= 0 && sy <= h)) continue;  // NaN too: fill
-          const double gx = sx - 0.5, gy = sy - 0.5;
-          const int x0 = int(std::floor(gx)), y0 = int(std::floor(gy));
-          const float tx = float(gx - x0), ty = float(gy - y0);
-          const int xa = std::max(x0, 0), xb = std::min(x0 + 1, w - 1);
-          const int ya = std::max(y0, 0), yb = std::min(y0 + 1, h - 1);
-          for (int c = 0; c < nc; ++c) {
-            const float top = (1 - tx) * image.at(xa, ya, c) + tx * image.at(xb, ya, c);
-            const float bottom = (1 - tx) * image.at(xa, yb, c) + tx * image.at(xb, yb, c);
-            out.at(x, y, c) = (1 - ty) * top + ty * bottom;
-          }
+          sample_bilinear(image, float(sx - 0.5), float(sy - 0.5), &out.at(x, y, 0));
         }
       },
       4);

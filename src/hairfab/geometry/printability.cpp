@@ -119,6 +119,25 @@ bool PrintabilityReport::printable() const {
          (!single_shell_required || shells == 1) && (!thickness_checked || thick_enough);
 }
 
+std::vector<std::uint32_t> degenerate_faces(const TriMesh& mesh, double degenerate_area) {
+  const auto [lo, hi] = mesh.bounds();
+  const double diag = (hi - lo).cast<double>().norm();
+  const double area_tol = degenerate_area * diag * diag;
+  std::vector<char> degenerate(mesh.faces.size(), 0);
+  parallel_for(0, mesh.faces.size(), [&](std::size_t f) {
+    const Face& face = mesh.faces[f];
+    const Vec3d a = mesh.positions[face[0]].cast<double>(), b = mesh.positions[face[1]].cast<double>(),
+                c = mesh.positions[face[2]].cast<double>();
+    const double a2 = (b - a).cross(c - a).norm();
+    degenerate[f] = face[0] == face[1] || face[1] == face[2] || face[0] == face[2] || 0.5 * a2 <= area_tol ||
+                    a2 == 0.0;
+  });
+  std::vector<std::uint32_t> out;
+  for (std::size_t f = 0; f < degenerate.size(); ++f)
+    if (degenerate[f]) out.push_back(static_cast<std::uint32_t>(f));
+  return out;
+}
+
 PrintabilityReport check_printability(const TriMesh& mesh, const PrintabilityOptions& options) {
   options.validate();
   mesh.validate();
@@ -159,12 +178,8 @@ PrintabilityReport check_printability(const TriMesh& mesh, const PrintabilityOpt
                          " is not positive (inside out or open)");
 
   // Geometry in double.
-  const auto [blo, bhi] = mesh.bounds();
-  const double diag = (bhi - blo).cast<double>().norm();
-  const double area_tol = options.degenerate_area * diag * diag;
   const std::size_t nf = mesh.faces.size();
   std::vector<Tri> tris(nf);
-  std::vector<char> degenerate(nf, 0);
   parallel_for(0, nf, [&](std::size_t f) {
     const Face& face = mesh.faces[f];
     Tri& t = tris[f];
@@ -172,12 +187,10 @@ PrintabilityReport check_printability(const TriMesh& mesh, const PrintabilityOpt
     const Vec3d n = (t.p[1] - t.p[0]).cross(t.p[2] - t.p[0]);
     const double a2 = n.norm();
     t.n = a2 > 0 ? Vec3d(n / a2) : Vec3d::Zero();
-    degenerate[f] = face[0] == face[1] || face[1] == face[2] || face[0] == face[2] ||
-                    0.5 * a2 <= area_tol || a2 == 0.0;
   });
-  std::vector<std::uint32_t> degenerate_list;
-  for (std::size_t f = 0; f < nf; ++f)
-    if (degenerate[f]) degenerate_list.push_back(static_cast<std::uint32_t>(f));
+  const std::vector<std::uint32_t> degenerate_list = degenerate_faces(mesh, options.degenerate_area);
+  std::vector<char> degenerate(nf, 0);  // per face, for the tests below
+  for (const std::uint32_t f : degenerate_list) degenerate[f] = 1;
   r.degenerate_faces = degenerate_list.size();
   r.no_degenerate_faces = degenerate_list.empty();
   add_problems(r.problems, "degenerate face", degenerate_list, max_rep);

@@ -158,6 +158,12 @@ struct PrintabilityReport {
   }
 };
 
+// The faces check_printability counts as degenerate: a repeated vertex
+// index, or an area (in double precision) of at most degenerate_area x the
+// squared bounding-box diagonal. Indices must be in range.
+std::vector<std::uint32_t> degenerate_faces(const TriMesh& mesh,
+                                            double degenerate_area = PrintabilityOptions{}.degenerate_area);
+
 // Throws InvalidArgument for bad options and InvalidData for an invalid mesh
 // (out-of-range indices, non-finite positions).
 PrintabilityReport check_printability(const TriMesh& mesh,

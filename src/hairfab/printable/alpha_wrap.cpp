@@ -9,8 +9,6 @@
 #include <CGAL/Alpha_wrap_3/internal/Alpha_wrap_3.h>
 #include <CGAL/Alpha_wrap_3/internal/Segment_soup_oracle.h>
 
-#include <Eigen/Geometry>
-
 #include <algorithm>
 #include <cmath>
 #include <future>
@@ -141,14 +139,9 @@ std::optional<TriMesh> wrap_in_two_halves(const std::vector<Segment>& segments, 
     // The union's new vertices are rounded to floats, which can flatten a
     // sliver along the cut into a degenerate face (measured on a 2k curly
     // hairstyle); a one-piece wrap has none.
-    const auto [lo, hi] = united.bounds();
-    const double min_area = PrintabilityOptions{}.degenerate_area * (hi - lo).squaredNorm();
-    for (const Face& f : united.faces) {
-      const Vec3f &a = united.positions[f[0]], &b = united.positions[f[1]], &c = united.positions[f[2]];
-      if (!(0.5 * double((b - a).cross(c - a).norm()) > min_area)) {
-        log_debug("alpha wrap: the union of the two halves has a degenerate face; wrapping in one piece");
-        return std::nullopt;
-      }
+    if (!degenerate_faces(united).empty()) {
+      log_debug("alpha wrap: the union of the two halves has a degenerate face; wrapping in one piece");
+      return std::nullopt;
     }
     return united;
   } catch (const InvalidData& e) {

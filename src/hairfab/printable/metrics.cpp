@@ -43,21 +43,35 @@ Vec3f barycentric(const Vec3f& p, const Vec3f& a, const Vec3f& b, const Vec3f& c
   return {1.f - v - w, v, w};
 }
 
-}  // namespace
-
-FidelityMetrics measure_fidelity(const TriMesh& mesh, const Strands& strands,
-                                 const FidelityOptions& options) {
-  strands.validate();
-  if (strands.points.empty()) throw InvalidData("fidelity: the strands have no points");
-  return measure_fidelity(mesh, strands, StrandPointIndex(strands), options);
-}
-
-FidelityMetrics measure_fidelity(const TriMesh& mesh, const Strands& strands, const StrandPointIndex& index,
-                                 const FidelityOptions& options) {
+void validate_inputs(const TriMesh& mesh, const Strands& strands, const FidelityOptions& options) {
   options.validate();
   mesh.validate();
   strands.validate();
   if (strands.points.empty()) throw InvalidData("fidelity: the strands have no points");
+}
+
+// The metrics of validated inputs.
+FidelityMetrics measure(const TriMesh& mesh, const Strands& strands, const StrandPointIndex& index,
+                        const FidelityOptions& options);
+
+}  // namespace
+
+FidelityMetrics measure_fidelity(const TriMesh& mesh, const Strands& strands,
+                                 const FidelityOptions& options) {
+  validate_inputs(mesh, strands, options);
+  return measure(mesh, strands, StrandPointIndex(strands), options);
+}
+
+FidelityMetrics measure_fidelity(const TriMesh& mesh, const Strands& strands, const StrandPointIndex& index,
+                                 const FidelityOptions& options) {
+  validate_inputs(mesh, strands, options);
+  return measure(mesh, strands, index, options);
+}
+
+namespace {
+
+FidelityMetrics measure(const TriMesh& mesh, const Strands& strands, const StrandPointIndex& index,
+                        const FidelityOptions& options) {
   if (index.size() != strands.points.size())
     throw InvalidArgument("index", "is over " + std::to_string(index.size()) + " points, the strands have " +
                                        std::to_string(strands.points.size()));
@@ -121,5 +135,7 @@ FidelityMetrics measure_fidelity(const TriMesh& mesh, const Strands& strands, co
       double(std::count(covered.begin(), covered.end(), char(1))) / double(count);
   return m;
 }
+
+}  // namespace
 
 }  // namespace hairfab
