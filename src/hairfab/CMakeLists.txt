@@ -26,9 +26,10 @@ hairfab_add_layer(render PUBLIC_DEPS hairfab::strands PRIVATE_DEPS hairfab::io e
 hairfab_add_layer(printable PUBLIC_DEPS hairfab::geometry hairfab::strands
                   PRIVATE_DEPS CGAL::CGAL Open3D::Open3D OpenVDB::openvdb
                   TEST_DEPS hairfab::io CGAL::CGAL)
-# Stylization (Echevarria et al. 2014): the 2D filter today, the mesh side
-# next.
-hairfab_add_layer(stylize PUBLIC_DEPS hairfab::orient PRIVATE_DEPS ${OpenCV_LIBS})
+# Stylization (Echevarria et al. 2014): the 2D filter and the mesh side
+# (surface tracing, printability and ray casting from geometry/spatial; the
+# previews from render).
+hairfab_add_layer(stylize PUBLIC_DEPS hairfab::orient hairfab::geometry PRIVATE_DEPS hairfab::render ${OpenCV_LIBS})
 target_include_directories(hairfab_stylize SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 
 # The layer order of docs/architecture.md holds: no file includes a layer

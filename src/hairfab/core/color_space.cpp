@@ -39,4 +39,19 @@ Eigen::Vector3f hsv_to_rgb(const Eigen::Vector3f& hsv) {
   return rgb + Eigen::Vector3f::Constant(v - c);
 }
 
+namespace {
+constexpr float kTwoPi = 6.28318530717959f;
+}
+
+Eigen::Vector3f rgb_to_hsv_disc(const Eigen::Vector3f& rgb) {
+  const Eigen::Vector3f hsv = rgb_to_hsv(rgb);
+  return {hsv.y() * std::cos(kTwoPi * hsv.x()), hsv.y() * std::sin(kTwoPi * hsv.x()), hsv.z()};
+}
+
+Eigen::Vector3f hsv_disc_to_rgb(const Eigen::Vector3f& disc) {
+  float h = std::atan2(disc.y(), disc.x()) / kTwoPi;
+  if (h < 0.f) h += 1.f;
+  return hsv_to_rgb({h, std::clamp(std::hypot(disc.x(), disc.y()), 0.f, 1.f), std::max(disc.z(), 0.f)});
+}
+
 }  // namespace hairfab

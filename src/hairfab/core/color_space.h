@@ -11,4 +11,12 @@ namespace hairfab {
 Eigen::Vector3f rgb_to_hsv(const Eigen::Vector3f& rgb);
 Eigen::Vector3f hsv_to_rgb(const Eigen::Vector3f& hsv);  // H taken modulo 1
 
+// HSV with hue and saturation as a point of the chroma disc:
+// (S cos 2 pi H, S sin 2 pi H, V). Hue is an angle and undefined for grays,
+// so the stylization filters average this point, not H (a plain average of
+// hues 0.95 and 0.05 is cyan, 0.5, instead of red), and read it back with
+// atan2 and the radius (clamped to [0, 1]; V clamped below at 0).
+Eigen::Vector3f rgb_to_hsv_disc(const Eigen::Vector3f& rgb);
+Eigen::Vector3f hsv_disc_to_rgb(const Eigen::Vector3f& disc);
+
 }  // namespace hairfab

@@ -12,7 +12,6 @@
 namespace hairfab {
 namespace {
 
-constexpr float kTwoPi = 6.28318530717959f;
 constexpr int kValueChannel = 2;  // of the (S cos 2 pi H, S sin 2 pi H, V) image
 
 Eigen::Vector3f rgb_at(const Image& image, int x, int y) {
@@ -20,30 +19,24 @@ Eigen::Vector3f rgb_at(const Image& image, int x, int y) {
   return {image.at(x, y, 0), image.at(x, y, 1), image.at(x, y, 2)};
 }
 
-// RGB -> (S cos 2 pi H, S sin 2 pi H, V): hue and saturation as a point of
-// the chroma disc.
+// RGB -> (S cos 2 pi H, S sin 2 pi H, V) per pixel.
 Image to_hue_circle(const Image& rgb) {
   Image out(rgb.width, rgb.height, 3);
   parallel_for(0, std::size_t(rgb.height), [&](std::size_t y) {
     for (int x = 0; x < rgb.width; ++x) {
-      const Eigen::Vector3f hsv = rgb_to_hsv(rgb_at(rgb, x, int(y)));
-      out.at(x, int(y), 0) = hsv.y() * std::cos(kTwoPi * hsv.x());
-      out.at(x, int(y), 1) = hsv.y() * std::sin(kTwoPi * hsv.x());
-      out.at(x, int(y), 2) = hsv.z();
+      const Eigen::Vector3f disc = rgb_to_hsv_disc(rgb_at(rgb, x, int(y)));
+      for (int c = 0; c < 3; ++c) out.at(x, int(y), c) = disc[c];
     }
   });
   return out;
 }
 
-// Back to RGB into `out` (channels >= 3), the hue from the filtered circle.
+// Back to RGB into `out` (channels >= 3).
 void from_hue_circle(const Image& circle, Image& out) {
   parallel_for(0, std::size_t(circle.height), [&](std::size_t y) {
     for (int x = 0; x < circle.width; ++x) {
-      const float a = circle.at(x, int(y), 0), b = circle.at(x, int(y), 1);
-      float h = std::atan2(b, a) / kTwoPi;
-      if (h < 0.f) h += 1.f;
       const Eigen::Vector3f rgb =
-          hsv_to_rgb({h, std::clamp(std::hypot(a, b), 0.f, 1.f), std::max(circle.at(x, int(y), 2), 0.f)});
+          hsv_disc_to_rgb({circle.at(x, int(y), 0), circle.at(x, int(y), 1), circle.at(x, int(y), 2)});
       for (int c = 0; c < 3; ++c) out.at(x, int(y), c) = rgb[c];
     }
   });
