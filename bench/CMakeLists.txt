@@ -21,3 +21,11 @@ add_executable(printable_table printable_table.cpp)
 target_link_libraries(printable_table PRIVATE hairfab::io hairfab::printable nlohmann_json::nlohmann_json)
 target_compile_definitions(printable_table PRIVATE HAIRFAB_SHARED_DATA="${HAIRFAB_SHARED_DATA}")
 hairfab_target_defaults(printable_table)
+
+# The evaluation table of docs/stylize.md (not a Google Benchmark program).
+add_executable(stylize_table stylize_table.cpp)
+target_link_libraries(stylize_table PRIVATE hairfab::io hairfab::printable hairfab::render hairfab::stylize
+                      nlohmann_json::nlohmann_json)
+target_compile_definitions(stylize_table PRIVATE HAIRFAB_SHARED_DATA="${HAIRFAB_SHARED_DATA}")
+target_include_directories(stylize_table PRIVATE "${PROJECT_SOURCE_DIR}/src")
+hairfab_target_defaults(stylize_table)

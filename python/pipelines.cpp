@@ -8,7 +8,9 @@
 #include "hairfab/geometry/printability.h"
 #include "hairfab/printable/make_printable.h"
 #include "hairfab/printable/metrics.h"
+#include "hairfab/io/capture_folder.h"
 #include "hairfab/stylize/stylize_image.h"
+#include "hairfab/stylize/stylize_mesh.h"
 
 namespace hairfab::python {
 
@@ -89,6 +91,28 @@ void bind_pipelines(py::module_& m) {
       py::arg("image"), py::arg("sigma_d") = 4.0,
       "(H, W, 3) orientation map (angle in [0, pi) counter-clockwise on screen, anisotropy, valid) of the "
       "smoothed structure tensor (orient/structure_tensor.h), the layout of capture's orientation maps.");
+
+  register_options("stylize", {option_group<StylizeMeshOptions>()});
+  m.def(
+      "stylize",
+      [](const TriMesh& proxy, const std::string& scene, const std::string& masks, py::kwargs kwargs) {
+        StylizeMeshOptions options;
+        apply_options(options, group_json(split_kwargs(kwargs), ""), "");
+        StylizeMeshResult result;
+        {
+          py::gil_scoped_release release;
+          const io::CaptureFolder capture = io::read_capture_folder(scene, {.masks_dir = masks});
+          std::vector<Camera> cameras;
+          for (const View& v : capture.scene.views) cameras.push_back(v.camera);
+          result = stylize_mesh(proxy, cameras, capture.images, capture.masks, options);
+        }
+        return py::make_tuple(std::move(result.mesh), report_dict(result.report));
+      },
+      py::arg("mesh"), py::arg("scene"), py::arg("masks") = "",
+      "Proxy TriMesh (closed; hair = its hair_mask) + capture folder (sparse/0, images/, masks/) -> "
+      "(stylized, colored, displaced TriMesh, report dict) (Echevarria et al. 2014; "
+      "stylize/stylize_mesh.h). Options: hairfab.options('stylize') (iterations=3, "
+      "displacement={'phi_mm': 3}, geometry=False, ...).");
 
   register_options("compare", {option_group<FidelityOptions>()});
   m.def(

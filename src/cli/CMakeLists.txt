@@ -13,6 +13,9 @@ if(HAIRFAB_BUILD_TESTS)
   add_test(NAME capture_cli COMMAND bash ${PROJECT_SOURCE_DIR}/tests/capture_cli_test.sh
            $<TARGET_FILE:hairfab> ${HAIRFAB_SHARED_DATA})
   set_tests_properties(capture_cli PROPERTIES TIMEOUT 600)
+  add_test(NAME stylize_cli COMMAND bash ${PROJECT_SOURCE_DIR}/tests/stylize_cli_test.sh
+           $<TARGET_FILE:hairfab> ${HAIRFAB_SHARED_DATA})
+  set_tests_properties(stylize_cli PROPERTIES TIMEOUT 600)
   # The README's CLI tour, line by line, as a new user runs it.
   add_test(NAME readme_tour COMMAND bash ${PROJECT_SOURCE_DIR}/tests/readme_tour_test.sh
            $<TARGET_FILE:hairfab> ${PROJECT_SOURCE_DIR}/README.md ${HAIRFAB_SHARED_DATA})

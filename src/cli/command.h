@@ -55,6 +55,7 @@ Command make_generate_command();
 Command make_render_command();
 Command make_demo_command();
 Command make_capture_command();
+Command make_stylize_command();
 Command make_stylize_image_command();
 
 // Shared flag helpers ------------------------------------------------------

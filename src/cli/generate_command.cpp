@@ -5,16 +5,21 @@
 
 #include "command.h"
 #include "hairfab/io/dir_field.h"
+#include "hairfab/io/capture_folder.h"
 #include "hairfab/io/image_io.h"
 #include "hairfab/printable/make_printable.h"
+#include "hairfab/render/capture_rig.h"
 #include "hairfab/render/framing.h"
 #include "hairfab/render/hair_renderer.h"
 #include "hairfab/render/mesh_renderer.h"
+#include "hairfab/render/synthetic_capture.h"
 #include "hairfab/spatial/parametric_head.h"
 #include "hairfab/strands/hairstyle_generator.h"
 #include "hairfab/strands/strand_stats.h"
 #include "hairfab/strands/subsample.h"
 #include "hairfab/strands/tubify.h"
+#include "hairfab/stylize/contact_sheet.h"
+#include "hairfab/stylize/stylize_mesh.h"
 #include "hairfab/util/atomic_file.h"
 #include "hairfab/util/json.h"
 #include "hairfab/util/timer.h"
@@ -173,6 +178,39 @@ Command make_demo_command() {
                 io::write_linear_image(render_mesh(preview, camera), dir / "hair_printable_preview.png");
                 std::printf("  %-22s path-traced hair, printable mesh preview (%.1f s)\n",
                             "hair_render.png, hair_printable_preview.png", render_timer.seconds());
+              }
+              // The whole chain of the stylization pipeline (Echevarria et
+              // al. 2014): a ring8 capture of the hairstyle (written and read
+              // back as a capture folder), the proxy (alpha wrap united with
+              // the head, hair_mask from the union), and the stylized,
+              // colored, printable figurine mesh with its contact sheet.
+              {
+                const Timer stylize_timer;
+                const HairScene scene(s, &head);
+                const auto [lo, hi] = scene.bounds();
+                CaptureRigOptions rig_options;
+                rig_options.width = 480, rig_options.height = 320;
+                const Scene rig = make_capture_rig(CaptureRig::kRing8, lo.cast<double>(), hi.cast<double>(), rig_options);
+                write_synthetic_capture(scene, s, &head, rig, SyntheticCaptureOptions{}, dir / "capture");
+                const io::CaptureFolder capture = io::read_capture_folder(dir / "capture");
+                PrintableOptions proxy_options;
+                proxy_options.method = PrintableMethod::kWrap;
+                proxy_options.merge_head = true;
+                proxy_options.measure = false;
+                const TriMesh proxy = make_printable(s, &head, proxy_options);
+                io::write_mesh(proxy, dir / "proxy.ply");
+                std::vector<Camera> cameras;
+                for (const View& v : capture.scene.views) cameras.push_back(v.camera);
+                const StylizeMeshResult styl = stylize_mesh(proxy, cameras, capture.images, capture.masks);
+                io::write_mesh(styl.mesh, dir / "hair_stylized.ply");
+                io::write_mesh(styl.mesh, dir / "hair_stylized.3mf");
+                io::write_linear_image(stylize_contact_sheet(styl.mesh, cameras, capture.images, {.max_views = 4}),
+                                       dir / "hair_stylized_preview.png");
+                write_json_file(to_json(styl.report), dir / "hair_stylized_report.json");
+                std::printf("  %-22s capture (8 views), proxy, stylized %s figurine (%zu vertices, %.1f s)\n",
+                            "hair_stylized.ply/3mf", styl.report.check.printable() ? "printable" : "NOT printable",
+                            styl.mesh.num_vertices(), stylize_timer.seconds());
+                if (!styl.report.check.printable()) throw InvalidData("demo: the stylized mesh is not printable");
               }
               StrandStats stats = compute_strand_stats(s);
               std::string table = format_strand_stats(stats, s.unit);

@@ -30,7 +30,7 @@ struct LicOptions {
   template <class Self, class V>
   static void fields(Self& s, V& v) {
     v("sigma_t", s.sigma_t, {.min = 0, .max = 200, .unit = "px", .help = "smoothing along the tangents, standard deviation",
-                             .ref = "Echevarria et al. 2014 eq. 3: sigma_t = 10"});
+                             .ref = "Echevarria et al. 2014 eq. 3: sigma_t = 10", .flag = "sigma-t"});
     v("adapt_to_anisotropy", s.adapt_to_anisotropy,
       {.help = "scale sigma_t by (1 + anisotropy)^2 / 4 (eq. 3)", .ref = "Echevarria et al. 2014 eq. 3"});
     v("step_px", s.step_px, {.min = 0.1, .max = 10, .unit = "px", .help = "integration step along the flow (RK2)"});

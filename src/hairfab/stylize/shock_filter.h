@@ -24,7 +24,7 @@ struct ShockOptions {
     v("sigma_g", s.sigma_g, {.min = 0.3, .max = 50, .unit = "px", .help = "shock filter: LoG standard deviation",
                              .ref = "Echevarria et al. 2014 section 6.1: sigma_g = 3"});
     v("radius", s.radius, {.min = 0, .max = 50, .unit = "px", .help = "shock filter: min/max radius along the gradient (0 = off)",
-                           .ref = "Echevarria et al. 2014 section 6.1: r = 3"});
+                           .ref = "Echevarria et al. 2014 section 6.1: r = 3", .flag = "shock-radius"});
   }
 };
 

@@ -1,0 +1,79 @@
+#include "hairfab/stylize/contact_sheet.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "hairfab/render/mesh_renderer.h"
+#include "hairfab/util/error.h"
+
+namespace hairfab {
+namespace {
+
+// The camera with its image scaled by s (intrinsics scale, distortion acts
+// on the normalised plane and stays).
+Camera scaled(const Camera& camera, double s) {
+  Camera c = camera;
+  c.width = std::max(1, int(std::lround(camera.width * s)));
+  c.height = std::max(1, int(std::lround(camera.height * s)));
+  c.fx *= s, c.fy *= s, c.cx *= s, c.cy *= s;
+  return c;
+}
+
+// Box-filtered resample of the photo to w x h, decoded to linear RGB.
+Image resample_linear_rgb(const Image& photo, int w, int h) {
+  Image out(w, h, 3);
+  const double sx = double(photo.width) / w, sy = double(photo.height) / h;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const int x0 = int(x * sx), x1 = std::max(x0 + 1, int((x + 1) * sx));
+      const int y0 = int(y * sy), y1 = std::max(y0 + 1, int((y + 1) * sy));
+      float sum[3] = {0, 0, 0};
+      int n = 0;
+      for (int yy = y0; yy < std::min(y1, photo.height); ++yy)
+        for (int xx = x0; xx < std::min(x1, photo.width); ++xx, ++n)
+          for (int c = 0; c < 3; ++c) sum[c] += photo.at(xx, yy, photo.channels >= 3 ? c : 0);
+      for (int c = 0; c < 3; ++c) out.at(x, y, c) = srgb_to_linear(n ? sum[c] / float(n) : 0.f);
+    }
+  return out;
+}
+
+}  // namespace
+
+Image stylize_contact_sheet(const TriMesh& mesh, std::span<const Camera> cameras, std::span<const Image> photos,
+                            const ContactSheetOptions& options) {
+  if (cameras.empty()) throw InvalidArgument("cameras", "no views to show");
+  if (photos.size() != cameras.size())
+    throw InvalidArgument("photos", std::to_string(photos.size()) + " photos for " +
+                                        std::to_string(cameras.size()) + " cameras");
+  if (options.max_views < 1 || options.tile_height < 8)
+    throw InvalidArgument("contact_sheet", "max_views must be >= 1 and tile_height >= 8");
+  const std::size_t shown = std::min<std::size_t>(cameras.size(), std::size_t(options.max_views));
+  std::vector<std::size_t> picks(shown);
+  for (std::size_t i = 0; i < shown; ++i) picks[i] = i * cameras.size() / shown;
+  // Tiles share one width: the widest aspect among the shown views.
+  int tile_width = 8;
+  for (std::size_t j : picks)
+    tile_width = std::max(tile_width, int(std::lround(double(options.tile_height) * cameras[j].width /
+                                                      cameras[j].height)));
+  Image sheet(2 * tile_width, int(shown) * options.tile_height, 3);
+  std::fill(sheet.data.begin(), sheet.data.end(), 1.f);
+  MeshRenderOptions ro;
+  ro.samples_per_pixel = 2;
+  for (std::size_t row = 0; row < shown; ++row) {
+    const std::size_t j = picks[row];
+    const double s = double(options.tile_height) / cameras[j].height;
+    const Camera small = scaled(cameras[j], s);
+    const Image photo = resample_linear_rgb(photos[j], small.width, small.height);
+    const Image render = render_mesh(mesh, small, ro);
+    const int y0 = int(row) * options.tile_height;
+    for (int y = 0; y < std::min(small.height, options.tile_height); ++y)
+      for (int x = 0; x < std::min(small.width, tile_width); ++x)
+        for (int c = 0; c < 3; ++c) {
+          sheet.at(x, y0 + y, c) = photo.at(x, y, c);
+          sheet.at(tile_width + x, y0 + y, c) = render.at(x, y, c);
+        }
+  }
+  return sheet;
+}
+
+}  // namespace hairfab

@@ -1,0 +1,339 @@
+#include "hairfab/stylize/stylize_mesh.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "hairfab/core/color_space.h"
+#include "hairfab/core/mesh_topology.h"
+#include "hairfab/geometry/surface_trace.h"
+#include "hairfab/stylize/mesh_lic.h"
+#include "hairfab/stylize/mesh_shock.h"
+#include "hairfab/stylize/stylize_image.h"
+#include "hairfab/stylize/tensor_transfer.h"
+#include "hairfab/util/error.h"
+#include "hairfab/util/log.h"
+#include "hairfab/util/options.h"
+#include "hairfab/util/parallel.h"
+#include "hairfab/util/progress.h"
+#include "hairfab/util/timer.h"
+
+namespace hairfab {
+namespace {
+
+constexpr std::size_t kChannels = 3;  // (S cos 2 pi H, S sin 2 pi H, V)
+constexpr std::size_t kValue = 2;
+
+std::string size_text(int w, int h) { return std::to_string(w) + "x" + std::to_string(h); }
+
+void check_inputs(const TriMesh& proxy, std::span<const Camera> cameras, std::span<const Image> images,
+                  std::span<const Image> masks) {
+  if (cameras.empty()) throw InvalidArgument("cameras", "none given: stylization needs calibrated views");
+  if (images.size() != cameras.size())
+    throw InvalidArgument("images", std::to_string(images.size()) + " photos for " + std::to_string(cameras.size()) +
+                                        " cameras");
+  if (!masks.empty() && masks.size() != cameras.size())
+    throw InvalidArgument("masks", std::to_string(masks.size()) + " masks for " + std::to_string(cameras.size()) +
+                                       " cameras");
+  for (std::size_t j = 0; j < cameras.size(); ++j) {
+    cameras[j].validate();
+    const Image& im = images[j];
+    const std::string name = "view " + std::to_string(j);
+    if (im.empty() || im.width != cameras[j].width || im.height != cameras[j].height)
+      throw InvalidArgument("images", name + ": the photo is " + size_text(im.width, im.height) + ", its camera " +
+                                          size_text(cameras[j].width, cameras[j].height));
+    for (float x : im.data)
+      if (!std::isfinite(x)) throw InvalidArgument("images", name + ": the photo has non-finite pixels");
+    if (!masks.empty() && !masks[j].empty() &&
+        (masks[j].width != im.width || masks[j].height != im.height || masks[j].channels != 1))
+      throw InvalidArgument("masks", name + ": the mask is " + size_text(masks[j].width, masks[j].height) + "x" +
+                                         std::to_string(masks[j].channels) + ", the photo " +
+                                         size_text(im.width, im.height) + "x1 expected");
+  }
+  proxy.validate();
+  if (proxy.num_faces() == 0) throw InvalidData("proxy mesh has no faces");
+  const MeshTopology topology(proxy);
+  const std::size_t boundary = topology.num_boundary_edges(), nm_edges = topology.non_manifold_edges().size(),
+                    nm_vertices = topology.non_manifold_vertices().size();
+  if (boundary || nm_edges || nm_vertices)
+    throw InvalidData("proxy mesh is not closed and 2-manifold (" + std::to_string(boundary) + " boundary edges, " +
+                      std::to_string(nm_edges) + " non-manifold edges, " + std::to_string(nm_vertices) +
+                      " non-manifold vertices): repair it first (hairfab autofix, or printable's output)");
+}
+
+std::vector<float> flatten(const std::vector<Eigen::Vector3f>& v) {
+  std::vector<float> out(v.size() * kChannels);
+  for (std::size_t i = 0; i < v.size(); ++i)
+    for (std::size_t c = 0; c < kChannels; ++c) out[i * kChannels + c] = v[i][int(c)];
+  return out;
+}
+
+Eigen::Vector3f at(const std::vector<float>& v, std::size_t i) {
+  return {v[i * kChannels], v[i * kChannels + 1], v[i * kChannels + 2]};
+}
+
+// Vertices no view sees take the mean color of their seen (or already
+// filled) neighbours, ring by ring outwards; returns how many are left
+// (a component no view sees), which get `fallback`.
+std::size_t fill_unseen(const MeshTopology& topology, std::vector<char> known, std::vector<Eigen::Vector3f>& low,
+                        std::vector<Eigen::Vector3f>& high, const Eigen::Vector3f& fallback) {
+  const std::size_t n = known.size();
+  std::vector<std::uint32_t> frontier;
+  for (std::size_t v = 0; v < n; ++v)
+    if (!known[v]) frontier.push_back(std::uint32_t(v));
+  while (!frontier.empty()) {
+    std::vector<std::uint32_t> next, filled;
+    std::vector<Eigen::Vector3f> new_low, new_high;
+    for (std::uint32_t v : frontier) {
+      Eigen::Vector3f l = Eigen::Vector3f::Zero(), h = Eigen::Vector3f::Zero();
+      int count = 0;
+      for (std::uint32_t u : topology.vertex_neighbors(v))
+        if (known[u]) l += low[u], h += high[u], ++count;
+      if (count) {
+        filled.push_back(v);
+        new_low.push_back(l / float(count));
+        new_high.push_back(h / float(count));
+      } else {
+        next.push_back(v);
+      }
+    }
+    if (filled.empty()) break;
+    for (std::size_t i = 0; i < filled.size(); ++i) {
+      low[filled[i]] = new_low[i];
+      high[filled[i]] = new_high[i];
+      known[filled[i]] = 1;
+    }
+    frontier.swap(next);
+  }
+  for (std::uint32_t v : frontier) low[v] = fallback, high[v] = Eigen::Vector3f::Zero();
+  return frontier.size();
+}
+
+Eigen::Vector3f disc_to_linear_rgb(const Eigen::Vector3f& disc) {
+  const Eigen::Vector3f srgb = hsv_disc_to_rgb(disc).cwiseMax(0.f).cwiseMin(1.f);
+  return {srgb_to_linear(srgb.x()), srgb_to_linear(srgb.y()), srgb_to_linear(srgb.z())};
+}
+
+}  // namespace
+
+void StylizeMeshOptions::validate() const { validate_fields(*this, "stylize"); }
+
+StylizeMeshResult stylize_mesh(const TriMesh& proxy, std::span<const Camera> cameras, std::span<const Image> images,
+                               std::span<const Image> masks, const StylizeMeshOptions& options) {
+  options.validate();
+  check_inputs(proxy, cameras, images, masks);
+  Timer total;
+  StylizeMeshResult result;
+  StylizeMeshReport& report = result.report;
+  report.options = options;
+  Report* run = &report.run;
+  const std::size_t nv = proxy.num_vertices(), nviews = cameras.size();
+  Progress progress("stylize", 4 + 4 * std::uint64_t(options.iterations) + (options.geometry ? 1 : 0));
+
+  TriMesh mesh = proxy;
+  mesh.compute_vertex_normals();
+  const MeshTopology topology(mesh);
+  const auto [lo, hi] = mesh.bounds();
+  const double height = double(hi.y() - lo.y());
+  if (!(height > 0)) throw InvalidData("proxy mesh has zero height (y extent): cannot scale it to print size");
+  report.mm_per_unit = options.print_height_mm / height;
+
+  std::vector<const Image*> mask_ptrs(nviews, nullptr);
+  for (std::size_t j = 0; j < masks.size(); ++j)
+    if (!masks[j].empty()) mask_ptrs[j] = &masks[j];
+  if (options.hair_mask_from_views && std::all_of(mask_ptrs.begin(), mask_ptrs.end(), [](auto* p) { return !p; }))
+    throw InvalidArgument("hair_mask_from_views", "needs hair masks, and no view has one");
+
+  // 1. Visibility and foreshortening.
+  {
+    ScopedStage stage(run, "views");
+    result.views = compute_vertex_views(mesh, cameras, mask_ptrs, options.views);
+  }
+  progress.advance();
+  const VertexViews& views = result.views;
+
+  // The hair region.
+  result.hair.assign(nv, 1);
+  if (options.hair_mask_from_views) {
+    for (std::size_t v = 0; v < nv; ++v) {
+      if (!views.seen(v)) continue;
+      const ViewSample& s = views.best_sample(v);
+      const Image* m = mask_ptrs[s.view];
+      result.hair[v] = !m || in_mask(m, m->width, m->height, s.pixel.x() - 0.5f, s.pixel.y() - 0.5f);
+    }
+    mesh.hair_mask.assign(nv, 0.f);
+    for (std::size_t v = 0; v < nv; ++v) mesh.hair_mask[v] = result.hair[v] ? 1.f : 0.f;
+  } else if (!mesh.hair_mask.empty()) {
+    for (std::size_t v = 0; v < nv; ++v) result.hair[v] = mesh.hair_mask[v] > 0.5f;
+  }
+  std::vector<char> active(nv, 0);
+  std::size_t hair_count = 0, unseen = 0, unseen_hair = 0;
+  for (std::size_t v = 0; v < nv; ++v) {
+    hair_count += result.hair[v];
+    if (!views.seen(v)) {
+      ++unseen;
+      unseen_hair += result.hair[v];
+    }
+    active[v] = result.hair[v] && views.seen(v);
+  }
+  if (unseen == nv) throw InvalidData("no view sees the proxy mesh: are the cameras and the mesh in one frame?");
+  run->set_counter("vertices", std::int64_t(nv));
+  run->set_counter("hair_vertices", std::int64_t(hair_count));
+  run->set_counter("views", std::int64_t(nviews));
+  run->set_counter("masks", std::int64_t(std::count_if(mask_ptrs.begin(), mask_ptrs.end(), [](auto* p) { return p; })));
+  run->set_counter("unseen_vertices", std::int64_t(unseen));
+  run->set_counter("unseen_hair_vertices", std::int64_t(unseen_hair));
+  if (unseen)
+    run->add_event("views.unseen", {{"vertices", std::int64_t(unseen)}, {"hair_vertices", std::int64_t(unseen_hair)}});
+
+  // 2. Bands and colors.
+  std::vector<ViewBands> bands(nviews);
+  {
+    ScopedStage stage(run, "bands");
+    for (std::size_t j = 0; j < nviews; ++j) bands[j] = split_view_bands(images[j], options.bands, mask_ptrs[j]);
+  }
+  progress.advance();
+  VertexColors colors;
+  {
+    ScopedStage stage(run, "colors");
+    colors = initialize_vertex_colors(views, cameras, bands, options.bands);
+  }
+  progress.advance();
+  bands.clear();
+  Eigen::Vector3f mean_low = Eigen::Vector3f::Zero();
+  {
+    std::size_t count = 0;
+    for (std::size_t v = 0; v < nv; ++v)
+      if (views.seen(v)) mean_low += colors.low[v], ++count;
+    mean_low /= float(std::max<std::size_t>(count, 1));
+  }
+  std::vector<Eigen::Vector3f> plain_high = colors.high;
+
+  // 3-7. Coupled mesh-view iterations on the high band of the hair.
+  std::vector<float> high = flatten(colors.high);
+  std::vector<Image> current(images.begin(), images.end());
+  StylizeImageOptions view_filter;
+  view_filter.tensor = options.tensor;
+  view_filter.lic = options.lic;
+  view_filter.shock = options.shock;
+  view_filter.iterations = 1;
+  view_filter.antialias_sigma_px = 0;
+  MeshFilterField field{mesh, topology, result.tensors, views.pixel_size, &active};
+  field.step = mean_edge_length(mesh);
+  std::vector<float> beta(nv, 0.f);
+  std::int64_t gathered = 0;
+  for (int it = 0; it < options.iterations; ++it) {
+    std::vector<Image> tensors(nviews);
+    {
+      ScopedStage stage(run, "view_tensors");
+      for (std::size_t j = 0; j < nviews; ++j) tensors[j] = structure_tensor(current[j], options.tensor);
+    }
+    {
+      ScopedStage stage(run, "transfer");
+      result.tensors = transfer_tensors(mesh, cameras, tensors, views);
+    }
+    progress.advance();
+    {
+      ScopedStage stage(run, "gathering");
+      GatheringResult g = directional_gathering(mesh, topology, result.tensors, high, kChannels, options.gathering,
+                                                &active, &views.pixel_size);
+      high = std::move(g.values);
+      beta = std::move(g.beta);
+      gathered += std::int64_t(g.num_updated);
+    }
+    progress.advance();
+    {
+      ScopedStage stage(run, "lic");
+      std::vector<float> weights(nv);
+      for (std::size_t v = 0; v < nv; ++v) weights[v] = std::clamp(1.f - beta[v], 0.f, 1.f);
+      high = mesh_line_integral_convolution(field, high, kChannels, options.lic, &weights);
+    }
+    {
+      ScopedStage stage(run, "shock");
+      high = mesh_shock_filter(field, high, kChannels, kValue, options.shock);
+    }
+    progress.advance();
+    if (options.couple_views && it + 1 < options.iterations) {
+      ScopedStage stage(run, "view_stylize");
+      for (std::size_t j = 0; j < nviews; ++j) current[j] = stylize_image(current[j], view_filter, mask_ptrs[j]);
+    }
+    progress.advance();
+  }
+  run->set_counter("gathered_vertices", gathered);
+  double beta_sum = 0;
+  std::size_t beta_count = 0;
+  for (std::size_t v = 0; v < nv; ++v)
+    if (active[v]) beta_sum += beta[v], ++beta_count;
+  run->set_metric("mean_beta", beta_count ? beta_sum / double(beta_count) : 0.0);
+  if (options.antialias_sigma_px > 0) {
+    ScopedStage stage(run, "antialias");
+    LicOptions aa = options.lic;
+    aa.sigma_t = options.antialias_sigma_px;
+    aa.adapt_to_anisotropy = false;
+    high = mesh_line_integral_convolution(field, high, kChannels, aa);
+  }
+  progress.advance();
+
+  // Non-hair vertices keep the plain initialization; unseen ones are filled.
+  std::vector<Eigen::Vector3f> low = colors.low, styl_high(nv);
+  for (std::size_t v = 0; v < nv; ++v) styl_high[v] = active[v] ? at(high, v) : plain_high[v];
+  {
+    ScopedStage stage(run, "fill");
+    std::vector<char> known(nv);
+    for (std::size_t v = 0; v < nv; ++v) known[v] = views.seen(v);
+    std::vector<Eigen::Vector3f> plain_low = low;
+    const std::size_t left = fill_unseen(topology, known, low, styl_high, mean_low);
+    fill_unseen(topology, known, plain_low, plain_high, mean_low);
+    result.plain.resize(nv);
+    for (std::size_t v = 0; v < nv; ++v) result.plain[v] = disc_to_linear_rgb(plain_low[v] + plain_high[v]);
+    if (left) run->add_event("fill.uncolored", {{"vertices", std::int64_t(left)}});
+  }
+  progress.advance();
+
+  // 8. Geometry.
+  std::size_t limited = 0;
+  if (options.geometry && hair_count > 0) {
+    ScopedStage stage(run, "geometry");
+    std::vector<float> value(nv);
+    for (std::size_t v = 0; v < nv; ++v) value[v] = active[v] ? styl_high[v].z() : 0.f;
+    std::vector<float> d = wisp_displacements(mesh, topology, value, result.tensors, views.pixel_size, active,
+                                              report.mm_per_unit, options.displacement);
+    if (options.displacement_smoothing_px > 0) {
+      LicOptions smooth = options.lic;
+      smooth.sigma_t = options.displacement_smoothing_px;
+      smooth.adapt_to_anisotropy = false;
+      d = mesh_line_integral_convolution(field, d, 1, smooth);
+    }
+    DisplacementResult displaced = displace_along_normals(mesh, d, options.displacement);
+    limited = displaced.limited_vertices;
+    double sum_d = 0;
+    for (std::size_t v = 0; v < nv; ++v)
+      if (result.hair[v]) sum_d += std::abs(displaced.displacements[v]);
+    run->set_metric("max_displacement_mm", displaced.max_displacement * report.mm_per_unit);
+    run->set_metric("mean_abs_displacement_mm", sum_d / double(hair_count) * report.mm_per_unit);
+    mesh.positions = std::move(displaced.mesh.positions);
+    mesh.compute_vertex_normals();
+    if (limited) run->add_event("geometry.limited", {{"vertices", std::int64_t(limited)}});
+    progress.advance();
+  }
+  run->set_counter("limited_vertices", std::int64_t(limited));
+
+  // 9. Output colors.
+  mesh.colors.resize(nv);
+  const float b = float(options.blend);
+  for (std::size_t v = 0; v < nv; ++v)
+    mesh.colors[v] = b * disc_to_linear_rgb(low[v] + styl_high[v]) + (1.f - b) * result.plain[v];
+  {
+    ScopedStage stage(run, "check");
+    PrintabilityOptions check;
+    check.print_height_mm = options.print_height_mm;
+    report.check = check_printability(mesh, check);
+  }
+  progress.advance();
+  progress.finish();
+  result.mesh = std::move(mesh);
+  report.total_seconds = total.seconds();
+  return result;
+}
+
+}  // namespace hairfab
