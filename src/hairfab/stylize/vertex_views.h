@@ -11,7 +11,11 @@
 //   - with a hair mask for view j, p is a hair vertex (mesh.hair_mask > 0.5)
 //     only if its pixel is in the mask (> 0.5): the proxy is a coarse
 //     envelope whose silhouette overhangs the hair, and there the photo
-//     shows the backdrop. Non-hair vertices ignore the masks.
+//     shows the backdrop. Non-hair vertices ignore the masks; a mesh
+//     without hair_mask is all hair (a hair-only proxy).
+// "Inside the image" and "in the mask" are core in_mask's test at the
+// pixel's index-space position (COLMAP pixel - 0.5), the one the 2D
+// filters use: within the outermost pixel centres, nearest mask pixel.
 // The single best view j* is the one of largest omega^j (section 5.2).
 //
 // pixel_size: the length on the mesh (mesh units) that one pixel of the
@@ -51,6 +55,10 @@ struct VertexViewsOptions {
   }
 };
 
+// The most views compute_vertex_views takes (a per-vertex bit set of the
+// views that see it; the paper uses 8 of its 40).
+inline constexpr std::size_t kMaxVertexViews = 64;
+
 struct ViewSample {
   std::uint32_t view = 0;                            // index into the cameras
   float weight = 0.f;                                // omega^j = <n, v^j> > 0 (eq. 1)
@@ -78,7 +86,10 @@ struct VertexViews {
 // cameras: the views (undistortion is the camera's: project() applies it);
 // masks: empty, or one entry per camera, each null (no mask for that view)
 // or a 1-channel image of that camera's size. Parallel over vertices.
-// Throws InvalidArgument: no normals, masks of the wrong count or size, bad
+// Two passes over the vertices: which views see each one (a shadow ray per
+// view that passes the cheap tests), then the compressed rows.
+// Throws InvalidArgument: no normals, no cameras or more than
+// kMaxVertexViews, an invalid camera, masks of the wrong count or size, bad
 // options; InvalidData: an invalid mesh or one without faces.
 VertexViews compute_vertex_views(const TriMesh& mesh, std::span<const Camera> cameras,
                                  std::span<const Image* const> masks = {},
