@@ -82,12 +82,20 @@ TEST(ColorBands, LowPlusHighIsTheImageInDiscHsv) {
       high_energy += pixel_of(b.high, x, y).squaredNorm();
     }
   // Noise is high-frequency: almost all of it ends up in the high band, and
-  // the low band is nearly flat.
+  // the low band is nearly flat (its V spreads far less than the image's;
+  // not zero on so small an image, whose replicated borders weigh in).
   EXPECT_GT(high_energy / (40 * 30), 0.05);
-  float lo = 1e9f, hi = -1e9f;
-  for (int y = 0; y < 30; ++y)
-    for (int x = 0; x < 40; ++x) lo = std::min(lo, b.low.at(x, y, 2)), hi = std::max(hi, b.low.at(x, y, 2));
-  EXPECT_LT(hi - lo, 0.1f);
+  const auto v_std = [](const Image& image, bool disc) {
+    double sum = 0, sum2 = 0;
+    const int n = image.width * image.height;
+    for (int y = 0; y < image.height; ++y)
+      for (int x = 0; x < image.width; ++x) {
+        const double v = disc ? image.at(x, y, 2) : rgb_to_hsv(pixel_of(image, x, y)).z();
+        sum += v, sum2 += v * v;
+      }
+    return std::sqrt(std::max(0.0, sum2 / n - (sum / n) * (sum / n)));
+  };
+  EXPECT_LT(v_std(b.low, true), 0.15 * v_std(rgb, false));
 }
 
 TEST(ColorBands, GrayAlphaAndNoSplit) {

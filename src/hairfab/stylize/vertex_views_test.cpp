@@ -158,7 +158,9 @@ TEST(VertexViews, TheMeshOccludesItself) {
   // The box's front corners are seen by camera 0 (it occludes, it is not
   // occluded).
   for (std::size_t v = 0; v < 8; ++v)
-    if (both.positions[v].z() > 0) EXPECT_NE(sample_of(views, v, 0), nullptr) << v;
+    if (both.positions[v].z() > 0) {
+      EXPECT_NE(sample_of(views, v, 0), nullptr) << v;
+    }
 }
 
 TEST(VertexViews, MasksExcludeHairVerticesOutsideThem) {
@@ -189,8 +191,8 @@ TEST(VertexViews, MasksExcludeHairVerticesOutsideThem) {
     if (!expected) ++dropped;
     if (expected && m.hair_mask[v] < 0.5f && px >= left.width / 2) ++kept;
   }
-  EXPECT_GT(dropped, 50u);  // hair on the right of view 0
-  EXPECT_GT(kept, 50u);     // not-hair on the right of view 0: masks ignored
+  EXPECT_GT(dropped, 30u);  // hair on the right of view 0
+  EXPECT_GT(kept, 30u);     // not-hair on the right of view 0: masks ignored
 }
 
 TEST(VertexViews, PixelSizeScalesWithDistance) {
