@@ -121,8 +121,14 @@ TEST(MeshLic, PlaneMeshEqualsImageLic) {
               a.noise_before, a.noise_after);
   // Both smooth the noise ~3x (the filters are not trivially equal by doing nothing).
   EXPECT_LT(a.noise_after, 0.4 * a.noise_before);
-  EXPECT_LT(a.mean, 0.01);
-  EXPECT_LT(a.max, 0.04);
+  // Measured: mean 3.0e-3, max 1.4e-2 (noise 0.1). The two filters differ
+  // only in interpolation: bilinear samples and a bilinearly interpolated
+  // tensor in the image, barycentric samples and barycentric (sign-aligned)
+  // tangents on the triangles; off-grid samples of pixel noise differ by a
+  // few hundredths, averaged down by the ~20 effective samples. Bounds at
+  // about twice the measurement.
+  EXPECT_LT(a.mean, 0.006);
+  EXPECT_LT(a.max, 0.03);
 }
 
 TEST(MeshLic, JitteredPlaneMeshEqualsImageLic) {
@@ -130,8 +136,11 @@ TEST(MeshLic, JitteredPlaneMeshEqualsImageLic) {
   std::printf("jittered grid: mean |mesh - image| %.2e, max %.2e; noise rms %.3f -> %.3f\n", a.mean, a.max,
               a.noise_before, a.noise_after);
   EXPECT_LT(a.noise_after, 0.4 * a.noise_before);
-  EXPECT_LT(a.mean, 0.02);
-  EXPECT_LT(a.max, 0.08);
+  // Measured: mean 3.7e-3, max 2.0e-2 (the values are the noisy image
+  // sampled at the jittered vertices, the reference the image LIC sampled
+  // there: interpolation does not commute with the filter). ~2x margin.
+  EXPECT_LT(a.mean, 0.008);
+  EXPECT_LT(a.max, 0.04);
 }
 
 
