@@ -2,6 +2,7 @@
 // profiles of Fig. 11, and the printable displacement along the normals.
 #include "hairfab/stylize/geometry_stylization.h"
 
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
 #include <array>
@@ -96,9 +97,13 @@ double expected_x(int row, double thr) {
   return b1 / (b1 + b2);
 }
 
+// Vertices of the stripes between two others, off the mesh's border columns
+// (a path exactly along a border edge stops at once: surface_trace.h stops
+// at boundary edges).
 bool interior(const TriMesh& m, std::size_t v) {
   const int k = stripe_of(row_of(m, v));
-  return k > 0 && k + 1 < int(kStripes.size());
+  const long column = std::lround(m.positions[v].x());
+  return k > 0 && k + 1 < int(kStripes.size()) && column > 0 && column < kNx;
 }
 
 TEST(GeometryStylization, BoxIsFlatInsideAWispAndPhiAtUnitOffset) {
@@ -124,7 +129,9 @@ TEST(GeometryStylization, BoxIsFlatInsideAWispAndPhiAtUnitOffset) {
   o.gamma = 1.0;
   const std::vector<float> linear = s.run(o, mm_per_unit);
   for (std::size_t v = 0; v < d.size(); ++v)
-    if (stripe_of(row_of(s.mesh, v)) == 2) ASSERT_NEAR(linear[v], 0.25 * phi, 1e-5);
+    if (stripe_of(row_of(s.mesh, v)) == 2) {
+      ASSERT_NEAR(linear[v], 0.25 * phi, 1e-5);
+    }
 }
 
 TEST(GeometryStylization, NormalisationIsByARobustMaximum) {
@@ -429,7 +436,9 @@ TEST(GeometryStylization, WispProfileFileErrors) {
       const std::string what = e.what();
       EXPECT_NE(what.find("profile.txt"), std::string::npos) << what;
       EXPECT_NE(what.find(part), std::string::npos) << what;
-      if (line) EXPECT_EQ(e.where().line, line) << what;
+      if (line) {
+        EXPECT_EQ(e.where().line, line) << what;
+      }
     }
   };
   io("0 1\n0.5 abc\n", "not a number", 2);
