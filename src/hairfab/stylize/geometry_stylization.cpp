@@ -11,6 +11,7 @@
 #include "hairfab/geometry/printability.h"
 #include "hairfab/geometry/self_intersections.h"
 #include "hairfab/geometry/surface_trace.h"
+#include "hairfab/spatial/ray_caster.h"
 #include "hairfab/util/error.h"
 #include "hairfab/util/options.h"
 #include "hairfab/util/parallel.h"
@@ -264,6 +265,26 @@ DisplacementResult displace_along_normals(const TriMesh& mesh, const std::vector
   result.mesh = mesh;
   std::vector<float> scale(nv, 1.f);
   std::vector<char> limited(nv, 0);
+  // Gap clamp (ours): a vertex moves at most half the free distance along
+  // its displacement (a ray along sign(d) n to the next surface), so two
+  // facing sides that both move towards each other cannot pass through
+  // each other even where their faces would not intersect (both sides of a
+  // thin shell moved past each other form an inverted, intersection-free
+  // shell that only the volume sign would reveal).
+  if (mesh.num_faces() > 0) {
+    const RayCaster caster(mesh);
+    const float t_min = float(1e-3 * mean_edge_length(mesh));
+    parallel_for(0, nv, [&](std::size_t v) {
+      const float d = displacements[v];
+      if (d == 0.f || normals[v] == Vec3f::Zero()) return;
+      const Vec3f dir = d > 0.f ? normals[v] : Vec3f(-normals[v]);
+      const auto hit = caster.intersect(mesh.positions[v], dir, t_min, 2.f * std::abs(d));
+      if (!hit) return;
+      scale[v] = std::min(1.f, 0.5f * hit->distance / std::abs(d));
+      limited[v] = 1;
+    }, 256);
+    for (char l : limited) result.gap_limited_vertices += l ? 1 : 0;
+  }
   std::vector<Vec3f>& positions = result.mesh.positions;
   auto moved = [&](std::uint32_t v) { return scale[v] * displacements[v] != 0.f && normals[v] != Vec3f::Zero(); };
   auto place = [&](std::uint32_t v) { positions[v] = mesh.positions[v] + (scale[v] * displacements[v]) * normals[v]; };
@@ -275,6 +296,15 @@ DisplacementResult displace_along_normals(const TriMesh& mesh, const std::vector
     std::vector<std::uint32_t> faces = self_intersections(result.mesh, {}, 0).faces;
     for (std::uint32_t f : degenerate_faces(result.mesh))
       if (!input_degenerate[f]) faces.push_back(f);
+    // Inverted faces: a fold that turned a face over need not intersect
+    // anything yet (a shell pushed through itself), but it is no surface
+    // one can print.
+    std::vector<char> inverted(mesh.num_faces(), 0);
+    parallel_for(0, mesh.num_faces(), [&](std::size_t f) {
+      if (!input_degenerate[f] && mesh.face_normal(f).dot(result.mesh.face_normal(f)) <= 0.f) inverted[f] = 1;
+    }, 1024);
+    for (std::uint32_t f = 0; f < mesh.num_faces(); ++f)
+      if (inverted[f]) faces.push_back(f);
     std::vector<std::uint32_t> kept;
     for (std::uint32_t f : faces) {
       const Face& t = mesh.faces[f];

@@ -46,10 +46,17 @@
 //    through each other (a thin lock, the two sides of a fold) or collapse
 //    faces. The input proxy is assumed free of self-intersections (checked
 //    once: InvalidData otherwise; degenerate input faces are tolerated and
-//    left out). Then, per round: the faces of the displaced mesh that
-//    intersect another (geometry/self_intersections.h) or became
-//    degenerate (geometry/printability.h's degenerate_faces, which
-//    check_printability uses) mark their vertices and the vertices'
+//    left out). First (ours) every vertex is limited to half the free
+//    distance along its displacement (an Embree ray along sign(d) n to the
+//    next surface, spatial/ray_caster.h): two facing sides moving towards
+//    each other can then not pass through each other, which the tests
+//    below cannot always see (both sides of a thin shell pushed past each
+//    other make an inverted shell with no intersecting pair). Then, per
+//    round: the faces of the displaced mesh that intersect another
+//    (geometry/self_intersections.h), became degenerate
+//    (geometry/printability.h's degenerate_faces, which check_printability
+//    uses) or turned over (normal against the input face's: a fold) mark
+//    their vertices and the vertices'
 //    one-ring (ours: a halved island next to a full-height neighbour
 //    would just move the fold); the marked vertices' displacements are
 //    halved and the test repeats, up to max_limit_rounds halvings. Faces
@@ -160,6 +167,7 @@ struct DisplacementResult {
   std::vector<float> displacements;  // #V applied (after limiting), mesh units
   std::size_t limited_vertices = 0;  // vertices whose displacement was reduced (halved or zeroed)
   std::size_t zeroed_vertices = 0;   // of those, set to 0 after the last round
+  std::size_t gap_limited_vertices = 0;  // of those, limited to half the free distance along d n
   double max_displacement = 0;       // max |applied d|, mesh units
   double mean_abs_displacement = 0;  // mean |applied d| over all vertices
   int rounds = 0;                    // halving rounds done (0: the full displacement was clean)

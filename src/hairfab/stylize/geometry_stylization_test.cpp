@@ -347,6 +347,7 @@ void expect_clean(const TriMesh& mesh) {
   EXPECT_TRUE(r.edge_manifold);
   EXPECT_TRUE(r.vertex_manifold);
   EXPECT_TRUE(r.oriented);
+  EXPECT_TRUE(r.positive_volume) << r.volume;
 }
 
 TEST(GeometryStylization, ThinShellIsLimitedToStayFreeOfSelfIntersections) {
@@ -366,7 +367,16 @@ TEST(GeometryStylization, ThinShellIsLimitedToStayFreeOfSelfIntersections) {
       for (float& x : d) x = u(rng);
     const DisplacementResult r = displace_along_normals(box, d);
     EXPECT_GT(r.limited_vertices, 0u);
-    EXPECT_GT(r.rounds, 0);
+    EXPECT_GT(r.gap_limited_vertices, 0u);
+    // Most of the relief survives: no wholesale zeroing.
+    EXPECT_LT(r.zeroed_vertices, n / 10);
+    if (!random) {
+      // Each side moves in by at most half the free distance along its
+      // normal: half the thickness, a little more on the rims, whose
+      // normals lean outward (oblique rays are longer).
+      EXPECT_LE(r.max_displacement, 0.15);
+      EXPECT_GT(r.mean_abs_displacement, 0.05);
+    }
     EXPECT_LE(r.max_displacement, 0.3 + 1e-6);
     EXPECT_GT(r.max_displacement, 0.0);
     ASSERT_EQ(r.displacements.size(), n);
@@ -389,6 +399,7 @@ TEST(GeometryStylization, SmallDisplacementsOnASphereAreNotLimited) {
   for (std::size_t v = 0; v < d.size(); ++v) d[v] = 0.03f * std::sin(9 * sphere.positions[v].x());
   const DisplacementResult r = displace_along_normals(sphere, d);
   EXPECT_EQ(r.limited_vertices, 0u);
+  EXPECT_EQ(r.gap_limited_vertices, 0u);
   EXPECT_EQ(r.rounds, 0);
   EXPECT_EQ(r.displacements, d);
   TriMesh normals = sphere;
@@ -490,9 +501,9 @@ TEST(GeometryStylization, DISABLED_Timing) {
       const DisplacementResult r = displace_along_normals(mesh, d, o);
       auto t2 = std::chrono::steady_clock::now();
       std::printf("level %d: %zu vertices, %s: wisp_displacements %.3f s, displace_along_normals %.3f s "
-                  "(rounds %d, limited %zu, max |d| %.3f)\n",
+                  "(rounds %d, limited %zu, gap-limited %zu, max |d| %.3f)\n",
                   level, n, std::string(enum_name(profile)).c_str(), std::chrono::duration<double>(t1 - t0).count(),
-                  std::chrono::duration<double>(t2 - t1).count(), r.rounds, r.limited_vertices, r.max_displacement);
+                  std::chrono::duration<double>(t2 - t1).count(), r.rounds, r.limited_vertices, r.gap_limited_vertices, r.max_displacement);
     }
   }
 }
