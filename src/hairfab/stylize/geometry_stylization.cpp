@@ -28,6 +28,10 @@ constexpr int kBisections = 5;
 // edge length would otherwise walk a flat region for very long).
 constexpr int kMaxWalkSteps = 1000;
 constexpr std::size_t kMaxCurveSamples = 100000;
+// Share of the free distance a vertex may move (under half: two facing
+// sides that both take it keep a tenth of the gap instead of touching,
+// which counts as an intersection).
+constexpr float kGapShare = 0.45f;
 
 // Where a straight walk from `start` along `dir` first sees a relative change
 // above `threshold` (mesh units), or max_dist / the travelled length at a
@@ -265,7 +269,7 @@ DisplacementResult displace_along_normals(const TriMesh& mesh, const std::vector
   result.mesh = mesh;
   std::vector<float> scale(nv, 1.f);
   std::vector<char> limited(nv, 0);
-  // Gap clamp (ours): a vertex moves at most half the free distance along
+  // Gap clamp (ours): a vertex moves at most 0.45 of the free distance along
   // its displacement (a ray along sign(d) n to the next surface), so two
   // facing sides that both move towards each other cannot pass through
   // each other even where their faces would not intersect (both sides of a
@@ -280,7 +284,7 @@ DisplacementResult displace_along_normals(const TriMesh& mesh, const std::vector
       const Vec3f dir = d > 0.f ? normals[v] : Vec3f(-normals[v]);
       const auto hit = caster.intersect(mesh.positions[v], dir, t_min, 2.f * std::abs(d));
       if (!hit) return;
-      scale[v] = std::min(1.f, 0.5f * hit->distance / std::abs(d));
+      scale[v] = std::min(1.f, kGapShare * hit->distance / std::abs(d));
       limited[v] = 1;
     }, 256);
     for (char l : limited) result.gap_limited_vertices += l ? 1 : 0;

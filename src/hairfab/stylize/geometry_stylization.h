@@ -46,7 +46,7 @@
 //    through each other (a thin lock, the two sides of a fold) or collapse
 //    faces. The input proxy is assumed free of self-intersections (checked
 //    once: InvalidData otherwise; degenerate input faces are tolerated and
-//    left out). First (ours) every vertex is limited to half the free
+//    left out). First (ours) every vertex is limited to 0.45 of the free
 //    distance along its displacement (an Embree ray along sign(d) n to the
 //    next surface, spatial/ray_caster.h): two facing sides moving towards
 //    each other can then not pass through each other, which the tests
@@ -167,7 +167,7 @@ struct DisplacementResult {
   std::vector<float> displacements;  // #V applied (after limiting), mesh units
   std::size_t limited_vertices = 0;  // vertices whose displacement was reduced (halved or zeroed)
   std::size_t zeroed_vertices = 0;   // of those, set to 0 after the last round
-  std::size_t gap_limited_vertices = 0;  // of those, limited to half the free distance along d n
+  std::size_t gap_limited_vertices = 0;  // of those, limited to 0.45 of the free distance along d n
   double max_displacement = 0;       // max |applied d|, mesh units
   double mean_abs_displacement = 0;  // mean |applied d| over all vertices
   int rounds = 0;                    // halving rounds done (0: the full displacement was clean)

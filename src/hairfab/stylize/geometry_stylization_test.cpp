@@ -371,11 +371,14 @@ TEST(GeometryStylization, ThinShellIsLimitedToStayFreeOfSelfIntersections) {
     // Most of the relief survives: no wholesale zeroing.
     EXPECT_LT(r.zeroed_vertices, n / 10);
     if (!random) {
-      // Each side moves in by at most half the free distance along its
-      // normal: half the thickness, a little more on the rims, whose
-      // normals lean outward (oblique rays are longer).
-      EXPECT_LE(r.max_displacement, 0.15);
-      EXPECT_GT(r.mean_abs_displacement, 0.05);
+      // Each vertex moves in by 0.45 of the free distance along its normal:
+      // 0.09 on the flat sides (0.2 thick), more on the rims, whose normals
+      // lean outward (oblique rays are longer), and the result needs no
+      // further round.
+      EXPECT_LT(r.max_displacement, 0.25);
+      EXPECT_GT(r.mean_abs_displacement, 0.085);
+      EXPECT_EQ(r.rounds, 0);
+      EXPECT_EQ(r.gap_limited_vertices, n);
     }
     EXPECT_LE(r.max_displacement, 0.3 + 1e-6);
     EXPECT_GT(r.max_displacement, 0.0);
