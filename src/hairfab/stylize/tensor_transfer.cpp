@@ -1,5 +1,7 @@
 #include "hairfab/stylize/tensor_transfer.h"
 
+#include <Eigen/Geometry>
+
 #include <cmath>
 #include <string>
 
