@@ -9,6 +9,7 @@
 
 #include "command.h"
 #include "hairfab/io/capture_folder.h"
+#include "hairfab/io/image_io.h"
 #include "hairfab/stylize/contact_sheet.h"
 #include "hairfab/stylize/stylize_mesh.h"
 #include "hairfab/util/json.h"
