@@ -1,6 +1,7 @@
 # Benchmarks of the lower layers link only those, so they build quickly.
 set(point_index_bench_layers hairfab::strands)
 set(self_intersection_bench_layers hairfab::geometry hairfab::strands)
+set(stylize_bench_layers hairfab::stylize)
 
 file(GLOB bench_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp")
 foreach(src ${bench_sources})

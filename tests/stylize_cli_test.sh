@@ -7,9 +7,9 @@
 set -uo pipefail
 source "$(dirname "$0")/check_lib.sh" "$@"
 
-check gen 0 'wrote' -- "$HF" generate --style wavy --count 1500 --points 24 -o "$T/h.data" --head-out "$T/head.obj"
+check gen 0 'wrote' -- "$HF" generate --style wavy --count 2000 --points 32 -o "$T/h.data" --head-out "$T/head.obj"
 check capture 0 'wrote' -- "$HF" capture "$T/h.data" --head "$T/head.obj" --rig ring8 --res 200x150 -o "$T/cap"
-check proxy 0 'printable' -- "$HF" printable "$T/h.data" --method wrap --faces 16000 --head "$T/head.obj" \
+check proxy 0 'printable' -- "$HF" printable "$T/h.data" --method wrap --faces 30000 --head "$T/head.obj" \
   --merge-head -o "$T/proxy.ply"
 check stylize 0 'wrote .*s.ply .*printable' -- "$HF" stylize --mesh "$T/proxy.ply" --scene "$T/cap" --iterations 2 \
   --phi 3mm --profile sine -o "$T/s.ply" --preview "$T/s_preview.png" --report "$T/s.json"
@@ -58,8 +58,9 @@ mkdir -p "$T/capsmall/sparse/0" "$T/capsmall/images"
 cp "$T/cap/sparse/0/"* "$T/capsmall/sparse/0/"
 for f in "$T/cap/images/"*.png; do cp "$f" "$T/capsmall/images/"; done
 "$HF" render "$T/h.data" --res 20x20 --spp 1 -o "$T/capsmall/images/view_003.png" >/dev/null 2>&1
-check bad_image_size 1 'view_003.png is 20x20, its camera 200x150' -- "$HF" stylize --mesh "$T/proxy.ply" \
+check bad_image_size 1 'view_003.png.*is 20x20, its camera 200x150' -- "$HF" stylize --mesh "$T/proxy.ply" \
   --scene "$T/capsmall" -o "$T/x.ply"
+cp "$T/cap/images/view_003.png" "$T/capsmall/images/"
 rm "$T/capsmall/images/view_005.png"
 check missing_image 1 'view_005.png' -- "$HF" stylize --mesh "$T/proxy.ply" --scene "$T/capsmall" -o "$T/x.ply"
 
