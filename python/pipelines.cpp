@@ -3,6 +3,7 @@
 // (printable/metrics.h). Reports come back as dicts through hairfab::to_json,
 // with the same keys as the CLI's --report / --json.
 #include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
 
 #include "bindings.h"
 #include "hairfab/geometry/printability.h"
@@ -13,6 +14,7 @@
 #include "hairfab/stylize/stylize_mesh.h"
 
 namespace hairfab::python {
+namespace fs = std::filesystem;
 
 void bind_pipelines(py::module_& m) {
   register_options("printable", {option_group<PrintableOptions>()});
@@ -95,7 +97,7 @@ void bind_pipelines(py::module_& m) {
   register_options("stylize", {option_group<StylizeMeshOptions>()});
   m.def(
       "stylize",
-      [](const TriMesh& proxy, const std::string& scene, const std::string& masks, py::kwargs kwargs) {
+      [](const TriMesh& proxy, const fs::path& scene, const fs::path& masks, py::kwargs kwargs) {
         StylizeMeshOptions options;
         apply_options(options, group_json(split_kwargs(kwargs), ""), "");
         StylizeMeshResult result;
@@ -108,7 +110,7 @@ void bind_pipelines(py::module_& m) {
         }
         return py::make_tuple(std::move(result.mesh), report_dict(result.report));
       },
-      py::arg("mesh"), py::arg("scene"), py::arg("masks") = "",
+      py::arg("mesh"), py::arg("scene"), py::arg("masks") = fs::path(),
       "Proxy TriMesh (closed; hair = its hair_mask) + capture folder (sparse/0, images/, masks/) -> "
       "(stylized, colored, displaced TriMesh, report dict) (Echevarria et al. 2014; "
       "stylize/stylize_mesh.h). Options: hairfab.options('stylize') (iterations=3, "

@@ -406,6 +406,26 @@ def test_stylize_image_smooths_along_the_stripes_and_keeps_the_mask_out():
     assert "lic.sigma_t" in [o["path"] for o in hairfab.options("stylize_image")]
 
 
+def test_stylize_colors_a_proxy_from_a_capture(tmp_path, hairstyle, head):
+    # The head is the proxy (closed; no hair_mask: all of it is stylized),
+    # seen by a ring8 capture of the hair on it.
+    out = tmp_path / "cap"
+    hairfab.capture(hairstyle, out, head=head, rig="ring8", cameras={"width": 64, "height": 48},
+                    render={"samples_per_pixel": 1})
+    mesh, report = hairfab.stylize(head, out, iterations=1, displacement={"phi_mm": 2}, print_height_mm=50)
+    assert mesh.num_vertices == head.num_vertices
+    colors = mesh.colors
+    assert colors.shape == (head.num_vertices, 3) and np.isfinite(colors).all()
+    assert 0 <= colors.min() and colors.max() <= 1
+    assert report["check"]["printable"] and report["counters"]["views"] == 8
+    assert any(s["name"] == "gathering" for s in report["stages"])
+    with pytest.raises(hairfab.InvalidArgument):
+        hairfab.stylize(head, out, iterations=0)
+    with pytest.raises(hairfab.IoError):
+        hairfab.stylize(head, tmp_path / "nothing_here")
+    assert "displacement.phi_mm" in [o["path"] for o in hairfab.options("stylize")]
+
+
 def test_orientation_map_of_vertical_stripes_is_half_pi():
     x = np.arange(48)[None, :] * np.ones((48, 1))
     image = (0.5 + 0.4 * np.sin(2 * np.pi * x / 8)).astype(np.float32)
