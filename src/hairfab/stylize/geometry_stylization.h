@@ -119,7 +119,7 @@ struct GeometryStylizeOptions {
        .ref = "Echevarria et al. 2014 eq. 9: gamma = 0.5 to 0.7", .flag = "gamma"});
     v("profile", s.profile,
       {.help = "wisp profile across a wisp: box (flat), sine, or curve (samples from a file)",
-       .ref = "Echevarria et al. 2014 sec. 7, Fig. 11", .flag = "wisp-profile"});
+       .ref = "Echevarria et al. 2014 sec. 7, Fig. 11"});
     v("discontinuity", s.discontinuity,
       {.min = 0, .max = 100, .min_exclusive = true,
        .help = "relative change |v - v0| / max(|v0|, 0.1) that marks a wisp boundary along the gradient",

@@ -6,6 +6,8 @@
 
 #include "hairfab/core/color_space.h"
 #include "hairfab/core/mesh_topology.h"
+#include "hairfab/geometry/surface_trace.h"
+#include "hairfab/stylize/mesh_lic.h"
 #include "hairfab/stylize/mesh_structure_tensor.h"
 #include "hairfab/util/error.h"
 
@@ -80,6 +82,16 @@ StylizeMetrics measure_stylization(const TriMesh& mesh, const std::vector<Vec3f>
   }
   m.flow_error_deg = angle_count ? angle_sum / double(angle_count) : 0.0;
 
+  // Sharpness counts the structure that runs along the hair, not noise:
+  // V is first smoothed along the tangents (sigma_t = 10 px, eq. 4's
+  // kernel without the adaptation), for every colorization alike.
+  {
+    MeshFilterField field{mesh, topology, tensors, views.pixel_size, &used};
+    field.step = mean_edge_length(mesh);
+    LicOptions along;
+    along.adapt_to_anisotropy = false;
+    value = mesh_line_integral_convolution(field, value, 1, along);
+  }
   double seam_sum = 0, other_sum = 0, energy = 0, energy_w = 0;
   std::size_t seam_count = 0, other_count = 0;
   for (std::size_t h = 0; h < topology.num_halfedges(); ++h) {

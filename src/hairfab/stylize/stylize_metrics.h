@@ -14,8 +14,10 @@
 //   gradient_energy  mean squared V (HSV value) difference across edges,
 //                    weighted by cos^2 of the edge's angle to the combined
 //                    view gradient O_g, per unit edge length squared (in
-//                    pixels of the best view); higher = sharper across the
-//                    hair (averaging blurs it)
+//                    pixels of the best view), of V smoothed along the
+//                    tangents first (LIC, sigma 10 px: what runs along the
+//                    hair counts, speckle noise does not); higher = sharper
+//                    across the hair (averaging blurs it)
 // Only hair vertices that some view sees count.
 #pragma once
 
