@@ -109,6 +109,27 @@ std::size_t fill_unseen(const MeshTopology& topology, std::vector<char> known, s
   return frontier.size();
 }
 
+// The mask shrunk by r pixels: a (2r + 1)^2 minimum, separable.
+Image erode(const Image& mask, int r) {
+  if (r <= 0) return mask;
+  Image rows(mask.width, mask.height, 1), out(mask.width, mask.height, 1);
+  parallel_for(0, std::size_t(mask.height), [&](std::size_t y) {
+    for (int x = 0; x < mask.width; ++x) {
+      float m = 1.f;
+      for (int k = std::max(0, x - r); k <= std::min(mask.width - 1, x + r); ++k) m = std::min(m, mask.at(k, int(y)));
+      rows.at(x, int(y)) = m;
+    }
+  });
+  parallel_for(0, std::size_t(mask.height), [&](std::size_t y) {
+    for (int x = 0; x < mask.width; ++x) {
+      float m = 1.f;
+      for (int k = std::max(0, int(y) - r); k <= std::min(mask.height - 1, int(y) + r); ++k) m = std::min(m, rows.at(x, k));
+      out.at(x, int(y)) = m;
+    }
+  });
+  return out;
+}
+
 Eigen::Vector3f disc_to_linear_rgb(const Eigen::Vector3f& disc) {
   const Eigen::Vector3f srgb = hsv_disc_to_rgb(disc).cwiseMax(0.f).cwiseMin(1.f);
   return {srgb_to_linear(srgb.x()), srgb_to_linear(srgb.y()), srgb_to_linear(srgb.z())};
@@ -138,9 +159,13 @@ StylizeMeshResult stylize_mesh(const TriMesh& proxy, std::span<const Camera> cam
   if (!(height > 0)) throw InvalidData("proxy mesh has zero height (y extent): cannot scale it to print size");
   report.mm_per_unit = options.print_height_mm / height;
 
+  std::vector<Image> eroded(masks.size());
   std::vector<const Image*> mask_ptrs(nviews, nullptr);
   for (std::size_t j = 0; j < masks.size(); ++j)
-    if (!masks[j].empty()) mask_ptrs[j] = &masks[j];
+    if (!masks[j].empty()) {
+      eroded[j] = erode(masks[j], options.mask_erosion_px);
+      mask_ptrs[j] = &eroded[j];
+    }
   if (options.hair_mask_from_views && std::all_of(mask_ptrs.begin(), mask_ptrs.end(), [](auto* p) { return !p; }))
     throw InvalidArgument("hair_mask_from_views", "needs hair masks, and no view has one");
 

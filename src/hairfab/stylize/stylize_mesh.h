@@ -92,6 +92,10 @@ struct StylizeMeshOptions {
   double print_height_mm = 200.0;
   // Fig. 17 "blends of styles": 1 = stylized, 0 = the plain initialization.
   double blend = 1.0;
+  // The hair masks shrink by this many pixels before use: pixels at a mask's
+  // border mix hair and backdrop (the photo's antialiased coverage), and
+  // sparse tips are mostly backdrop there.
+  int mask_erosion_px = 2;
   // Hair region: the vertices inside the masks of the views that see them
   // (the best view's mask decides), instead of mesh.hair_mask.
   bool hair_mask_from_views = false;
@@ -123,6 +127,9 @@ struct StylizeMeshOptions {
        .ref = "as hairfab printable", .flag = "height"});
     v("blend", s.blend, {.min = 0, .max = 1, .help = "blend of styles: 1 = stylized, 0 = plain initialization",
                          .ref = "Echevarria et al. 2014 Fig. 17", .flag = "blend"});
+    v("mask_erosion_px", s.mask_erosion_px,
+      {.min = 0, .max = 50, .unit = "px", .help = "shrink the hair masks by this many pixels (mixed border pixels)",
+       .ref = "ours: the border pixels mix hair and backdrop"});
     v("hair_mask_from_views", s.hair_mask_from_views,
       {.help = "hair = vertices inside their best view's hair mask (instead of the mesh's hair_mask)",
        .flag = "hair-mask-from-views"});
