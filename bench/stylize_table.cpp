@@ -10,7 +10,9 @@
 // stylize/stylize_metrics.h. Printable: check_printability at print size and,
 // when installed, PrusaSlicer's own manifold verdict on the written STL.
 //
-//   build/bench/stylize_table [--quick] [--res 648x432] [--inputs NAME,...] [--json rows.json] > table.md
+//   build/bench/stylize_table [--quick] [--res 648x432] [--inputs NAME,...] [--set PATH=VALUE ...]
+//                             [--json rows.json] > table.md
+// (--set: a StylizeMeshOptions field, as `hairfab stylize --set`.)
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -32,6 +34,7 @@
 #include "hairfab/stylize/stylize_metrics.h"
 #include "hairfab/testing/external_clients.h"
 #include "hairfab/util/log.h"
+#include "hairfab/util/options.h"
 #include "hairfab/util/timer.h"
 
 namespace {
@@ -58,7 +61,9 @@ std::vector<Input> inputs(bool quick, const std::vector<std::string>& only) {
     HairstyleOptions o;
     o.style = style;
     o.count = quick ? 3'000 : 10'000;
-    in.push_back({name, generate_hairstyle(o, head), head_mesh});
+    std::string label = name;
+    if (quick) label.replace(label.find("10k"), 3, "3k");
+    in.push_back({label, generate_hairstyle(o, head), head_mesh});
   }
   const std::filesystem::path dir = std::filesystem::path(HAIRFAB_SHARED_DATA);
   const std::pair<const char*, const char*> files[] = {{"sintel.tfx", "sintel_head.obj"},
@@ -90,14 +95,24 @@ int main(int argc, char** argv) {
   int width = 648, height = 432;
   std::string json_path;
   std::vector<std::string> only;
+  StylizeMeshOptions options;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--quick") quick = true;
     else if (a == "--res" && i + 1 < argc) std::sscanf(argv[++i], "%dx%d", &width, &height);
     else if (a == "--inputs" && i + 1 < argc) only = split(argv[++i]);
     else if (a == "--json" && i + 1 < argc) json_path = argv[++i];
+    else if (a == "--set" && i + 1 < argc) {
+      const std::string item = argv[++i];
+      const std::size_t eq = item.find('=');
+      if (eq == std::string::npos) {
+        std::fprintf(stderr, "--set expects PATH=VALUE, got %s\n", item.c_str());
+        return 2;
+      }
+      set_field(options, item.substr(0, eq), item.substr(eq + 1));
+    }
     else {
-      std::fprintf(stderr, "usage: stylize_table [--quick] [--res WxH] [--inputs NAME,...] [--json FILE]\n");
+      std::fprintf(stderr, "usage: stylize_table [--quick] [--res WxH] [--inputs NAME,...] [--set PATH=VALUE] [--json FILE]\n");
       return 2;
     }
   }
@@ -133,7 +148,7 @@ int main(int argc, char** argv) {
     const TriMesh proxy = make_printable(input.strands, input.head ? &*input.head : nullptr, po);
     const double proxy_seconds = proxy_timer.seconds();
     std::fprintf(stderr, "%s: stylize (%zu vertices) ...\n", input.name.c_str(), proxy.num_vertices());
-    const StylizeMeshResult r = stylize_mesh(proxy, cameras, photos, masks, {});
+    const StylizeMeshResult r = stylize_mesh(proxy, cameras, photos, masks, options);
     TriMesh plain_mesh = proxy;
     plain_mesh.compute_vertex_normals();
     const StylizeMetrics stylized =

@@ -46,7 +46,7 @@ struct ColorBandOptions {
   // Standard deviation of the DoG's Gaussian, pixels of the view images.
   double dog_sigma_px = 10.0;
   // Global scale of the high band after equalisation (section 5.3, Fig. 6 h).
-  double high_boost = 1.0;
+  double high_boost = 1.5;
   // Clamp of the equalisation factor of eq. 2.
   double max_equalization = 2.0;
 
@@ -62,8 +62,9 @@ struct ColorBandOptions {
     v("high_boost", s.high_boost,
       {.min = 0, .max = 10,
        .help = "global scale of the high-frequency band (contrast boost; 1 = the photos' contrast)",
-       .ref = "Echevarria et al. 2014 section 5.3 (Fig. 6 h) gives no value; ours: 1 keeps the photos' "
-              "contrast, raise it (1.5-2) for the boosted look of Fig. 6 h"});
+       .ref = "Echevarria et al. 2014 section 5.3 (Fig. 6 h: 'to help color stylization') gives no value; "
+              "ours: 1.5 gives back the contrast the smoothing along the hair takes (at 1 the stylized "
+              "sharpness only equals plain averaging's, docs/stylize.md)"});
     v("max_equalization", s.max_equalization,
       {.min = 1, .max = 100,
        .help = "largest contrast equalisation factor max(l, l*) / min(l, l*) of eq. 2",

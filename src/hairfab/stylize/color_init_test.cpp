@@ -183,7 +183,7 @@ TEST(ColorInit, HighComesFromTheBestViewAtItsPixel) {
                                         {{0, 0.9f, {4.f, 4.f}}, {1, 0.2f, {4.f, 4.f}}},
                                         {{2, 0.6f, {10.5f, 5.5f}}},
                                         {{2, 0.6f, {10.f, 5.5f}}}});
-  const VertexColors colors = initialize_vertex_colors(views, cams, bands);
+  const VertexColors colors = initialize_vertex_colors(views, cams, bands, {.high_boost = 1.0});
   EXPECT_LT((colors.high[0] - Eigen::Vector3f(-0.02f, 0.01f, -0.04f)).norm(), 1e-6f);
   EXPECT_LT((colors.high[1] - Eigen::Vector3f(0.01f, 0.02f, 0.03f)).norm(), 1e-6f);
   // COLMAP pixel 10.5 is pixel 10's centre; 10.0 is half-way to pixel 9.
@@ -203,6 +203,7 @@ TEST(ColorInit, ContrastEqualisationFollowsEquationTwo) {
                                         {{1, 0.5f, {4.f, 4.f}}, {2, 0.9f, {4.f, 4.f}}},    // best 2: l* ~ 0
                                         {{1, 0.5f, {4.f, 4.f}}}});                         // one view: l = l*
   ColorBandOptions options;
+  options.high_boost = 1.0;  // the equalisation alone
   const VertexColors colors = initialize_vertex_colors(views, cams, bands, options);
   const float l0 = (0.9f * 0.4f + 0.5f * 0.2f) / 1.4f, l1 = (0.5f * 0.4f + 0.9f * 0.2f) / 1.4f;
   const float expected[4] = {0.4f / l0, l1 / 0.2f, float(options.max_equalization), 1.f};
