@@ -69,6 +69,10 @@ Command make_stylize_command() {
               const StylizeMeshResult result =
                   stylize_mesh(proxy, cameras, capture.images, capture.masks, o->settings);
               const StylizeMeshReport& r = result.report;
+              for (const ReportEvent& e : r.run.events)
+                if (e.code == "views.no_hair")
+                  say("warning: " + capture.scene.views[std::size_t(e.number("view"))].image_name +
+                      " sees no hair of the proxy (empty mask or another framing); the other views are used");
               io::write_mesh(result.mesh, o->output, format);
               if (!o->preview.empty()) {
                 io::write_linear_image(stylize_contact_sheet(result.mesh, cameras, capture.images), o->preview);

@@ -202,6 +202,20 @@ StylizeMeshResult stylize_mesh(const TriMesh& proxy, std::span<const Camera> cam
     active[v] = result.hair[v] && views.seen(v);
   }
   if (unseen == nv) throw InvalidData("no view sees the proxy mesh: are the cameras and the mesh in one frame?");
+  if (hair_count > 0 && unseen_hair == hair_count)
+    throw InvalidData("no view sees the hair of the proxy (" + std::to_string(hair_count) +
+                      " hair vertices): do the hair masks match the mesh's hair_mask?");
+  {
+    std::vector<std::size_t> hair_samples(nviews, 0);
+    for (std::size_t v = 0; v < nv; ++v)
+      if (result.hair[v])
+        for (const ViewSample& s : views.of(v)) ++hair_samples[s.view];
+    for (std::size_t j = 0; j < nviews; ++j)
+      if (hair_samples[j] == 0 && hair_count > 0) {
+        run->add_event("views.no_hair", {{"view", std::int64_t(j)}});
+        log_warning("stylize: view " + std::to_string(j) + " sees no hair vertex (its mask or its framing)");
+      }
+  }
   run->set_counter("vertices", std::int64_t(nv));
   run->set_counter("hair_vertices", std::int64_t(hair_count));
   run->set_counter("views", std::int64_t(nviews));

@@ -41,6 +41,9 @@
 // Events (codes are stable):
 //   views.unseen {vertices, hair_vertices}  vertices no view sees (colored
 //                                            from their neighbours; counted)
+//   views.no_hair {view}                     a view that sees no hair vertex
+//                                            (its mask is empty or it looks
+//                                            elsewhere); the others are used
 //   geometry.limited {vertices}              displacements reduced to keep the
 //                                            mesh free of self-intersections
 //   fill.uncolored {vertices}                vertices with no seen vertex in
@@ -173,7 +176,7 @@ struct StylizeMeshResult {
 // Throws InvalidArgument: bad options, no cameras, image/mask counts or
 // sizes that do not match the cameras, NaN pixels; InvalidData: a proxy that
 // is not closed and 2-manifold (naming the defect counts), without faces,
-// or that no view sees at all.
+// that no view sees at all, or whose hair no view sees.
 StylizeMeshResult stylize_mesh(const TriMesh& proxy, std::span<const Camera> cameras,
                                std::span<const Image> images, std::span<const Image> masks = {},
                                const StylizeMeshOptions& options = {});

@@ -127,6 +127,30 @@ TEST(StylizeMesh, UnseenVerticesAreCountedAndColoredNeverNaN) {
   EXPECT_EQ(r.mesh.positions, c.proxy.positions);  // no geometry
 }
 
+TEST(StylizeMesh, AViewThatSeesNoHairIsReportedAndNoHairAtAllIsAnError) {
+  Capture c = sphere_capture(3, 64);
+  std::vector<Image> masks;
+  for (const Image& im : c.images) {
+    Image m(im.width, im.height, 1);
+    std::fill(m.data.begin(), m.data.end(), 1.f);
+    masks.push_back(std::move(m));
+  }
+  std::fill(masks[2].data.begin(), masks[2].data.end(), 0.f);
+  StylizeMeshOptions o;
+  o.geometry = false;
+  o.iterations = 1;
+  const StylizeMeshResult r = stylize_mesh(c.proxy, c.cameras, c.images, masks, o);
+  ASSERT_EQ(r.report.run.count_events("views.no_hair"), 1u);
+  EXPECT_EQ(r.report.run.find_event("views.no_hair")->number("view"), 2.0);
+  for (Image& m : masks) std::fill(m.data.begin(), m.data.end(), 0.f);
+  try {
+    stylize_mesh(c.proxy, c.cameras, c.images, masks, o);
+    ADD_FAILURE() << "no error";
+  } catch (const InvalidData& e) {
+    EXPECT_NE(std::string(e.what()).find("no view sees the hair"), std::string::npos) << e.what();
+  }
+}
+
 TEST(StylizeMesh, BlendZeroGivesThePlainInitialization) {
   Capture c = sphere_capture(3, 64);
   StylizeMeshOptions o;
