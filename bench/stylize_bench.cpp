@@ -4,13 +4,15 @@
 // machine, peak memory <= 8 GB; and the scaling over 100K, 250K and 500K
 // vertices. The proxy is an analytic striped sphere (testing/
 // striped_sphere.h) photographed by the paper's eight views (two rings of
-// four); its photos are made once per size, outside the timing. One full
+// four) with their masks; the photos are made once per size, outside the
+// timing. One full
 // pipeline run per benchmark; per-stage seconds and the process's peak
 // resident memory are reported as counters.
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "hairfab/stylize/stylize_mesh.h"
 #include "hairfab/testing/striped_sphere.h"
@@ -31,19 +33,23 @@ void BM_StylizeSphere(benchmark::State& state) {
   for (std::size_t v = 0; v < proxy.num_vertices(); ++v) proxy.hair_mask[v] = proxy.positions[v].y() > -0.3f;
   std::vector<Camera> cameras = testing::sphere_ring_cameras(4, 30.0, width, height);
   for (const Camera& c : testing::sphere_ring_cameras(4, -10.0, width, height)) cameras.push_back(c);
-  std::vector<Image> photos;
-  for (const Camera& c : cameras) photos.push_back(testing::photograph_striped_sphere(c));
+  std::vector<Image> photos, masks;
+  for (const Camera& c : cameras) {
+    photos.push_back(testing::photograph_striped_sphere(c));
+    masks.push_back(testing::striped_sphere_mask(c));  // a capture's hair masks
+  }
   StylizeMeshOptions options;
   options.print_height_mm = 60;
   StylizeMeshReport report;
   for (auto _ : state) {
-    StylizeMeshResult r = stylize_mesh(proxy, cameras, photos, {}, options);
+    StylizeMeshResult r = stylize_mesh(proxy, cameras, photos, masks, options);
     benchmark::DoNotOptimize(r.mesh.colors.data());
     report = std::move(r.report);
   }
   state.counters["vertices"] = double(proxy.num_vertices());
   for (const StageTime& stage : report.run.stages) state.counters[stage.name + "_s"] += stage.seconds;
   state.counters["printable"] = report.check.printable() ? 1 : 0;
+  for (const std::string& p : report.check.problems) std::fprintf(stderr, "not printable: %s\n", p.c_str());
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
   state.counters["peak_rss_gb"] = double(usage.ru_maxrss) / (1024.0 * 1024.0);

@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "hairfab/core/mesh_topology.h"
 #include "hairfab/io/mesh_io.h"
 #include "hairfab/io/strand_io.h"
 #include "hairfab/printable/make_printable.h"
@@ -123,7 +124,7 @@ int main(int argc, char** argv) {
               "seam jump: stylized / average / best view | gradient energy: stylized / average / best view | "
               "printable | PrusaSlicer manifold | proxy s | stylize s |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
-  for (Input& input : inputs(quick, only)) {
+  for (Input& input : inputs(quick, only)) try {
     std::fprintf(stderr, "%s: capture ...\n", input.name.c_str());
     const HairScene scene(input.strands, input.head ? &*input.head : nullptr);
     const auto [lo, hi] = scene.bounds();
@@ -143,7 +144,10 @@ int main(int argc, char** argv) {
     Timer proxy_timer;
     PrintableOptions po;
     po.method = PrintableMethod::kWrap;
-    po.merge_head = input.head.has_value();
+    // The head joins the proxy when it is a closed solid (sintel's is open:
+    // the hair alone is the proxy then, all of it hair).
+    po.merge_head = input.head && MeshTopology(*input.head).is_closed() &&
+                    MeshTopology(*input.head).is_edge_manifold();
     po.measure = false;
     const TriMesh proxy = make_printable(input.strands, input.head ? &*input.head : nullptr, po);
     const double proxy_seconds = proxy_timer.seconds();
@@ -189,6 +193,9 @@ int main(int argc, char** argv) {
     for (const StageTime& s : r.report.run.stages) row["stages"].push_back({{"name", s.name}, {"seconds", s.seconds}});
     row["stylize_seconds"] = r.report.total_seconds;
     rows.push_back(row);
+  } catch (const std::exception& e) {
+    std::printf("| %s | failed: %s | | | | | | | | |\n", input.name.c_str(), e.what());
+    std::fflush(stdout);
   }
   if (!json_path.empty()) std::ofstream(json_path) << rows.dump(2) << "\n";
   return 0;

@@ -44,4 +44,24 @@ void sample_bilinear(const Image& image, float x, float y, float* out) {
   }
 }
 
+Image resize_area(const Image& image, int width, int height) {
+  if (width < 1 || height < 1) throw InvalidArgument("resize_area", "the size must be at least 1x1");
+  Image out(width, height, image.channels);
+  const double sx = double(image.width) / width, sy = double(image.height) / height;
+  for (int y = 0; y < height; ++y) {
+    const int y0 = std::min(int(y * sy), image.height - 1), y1 = std::max(y0 + 1, std::min(int((y + 1) * sy), image.height));
+    for (int x = 0; x < width; ++x) {
+      const int x0 = std::min(int(x * sx), image.width - 1), x1 = std::max(x0 + 1, std::min(int((x + 1) * sx), image.width));
+      const float inv = 1.f / float((y1 - y0) * (x1 - x0));
+      for (int c = 0; c < image.channels; ++c) {
+        float sum = 0.f;
+        for (int yy = y0; yy < y1; ++yy)
+          for (int xx = x0; xx < x1; ++xx) sum += image.at(xx, yy, c);
+        out.at(x, y, c) = sum * inv;
+      }
+    }
+  }
+  return out;
+}
+
 }  // namespace hairfab

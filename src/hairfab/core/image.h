@@ -40,6 +40,11 @@ void require_same_size(const Image& image, const Image& other, const char* name,
 // a filter guided by a hair mask may sample.
 bool in_mask(const Image* mask, int width, int height, float x, float y);
 
+// The image resampled to width x height (each at least 1) by area
+// averaging: every output pixel is the mean of the input pixels its
+// footprint covers (a box filter; no aliasing when shrinking). All channels.
+Image resize_area(const Image& image, int width, int height);
+
 // sRGB transfer functions (IEC 61966-2-1).
 float srgb_to_linear(float v);
 float linear_to_srgb(float v);

@@ -197,10 +197,7 @@ struct PrintableReport {
     v("repair", s.repair);
     v("check", s.check);
     v("fidelity", s.fidelity);
-    v("stages", s.run.stages);
-    v("counters", s.run.counters);
-    v("metrics", s.run.metrics);
-    v("events", s.run.events);
+    Report::run_fields(s.run, v);
     v("total_seconds", s.total_seconds, {.unit = "s"});
     v("options", s.options);
   }

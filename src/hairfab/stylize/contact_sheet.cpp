@@ -19,21 +19,13 @@ Camera scaled(const Camera& camera, double s) {
   return c;
 }
 
-// Box-filtered resample of the photo to w x h, decoded to linear RGB.
+// The photo at w x h (area averaged), decoded to linear RGB.
 Image resample_linear_rgb(const Image& photo, int w, int h) {
+  const Image small = resize_area(photo, w, h);
   Image out(w, h, 3);
-  const double sx = double(photo.width) / w, sy = double(photo.height) / h;
   for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      const int x0 = int(x * sx), x1 = std::max(x0 + 1, int((x + 1) * sx));
-      const int y0 = int(y * sy), y1 = std::max(y0 + 1, int((y + 1) * sy));
-      float sum[3] = {0, 0, 0};
-      int n = 0;
-      for (int yy = y0; yy < std::min(y1, photo.height); ++yy)
-        for (int xx = x0; xx < std::min(x1, photo.width); ++xx, ++n)
-          for (int c = 0; c < 3; ++c) sum[c] += photo.at(xx, yy, photo.channels >= 3 ? c : 0);
-      for (int c = 0; c < 3; ++c) out.at(x, y, c) = srgb_to_linear(n ? sum[c] / float(n) : 0.f);
-    }
+    for (int x = 0; x < w; ++x)
+      for (int c = 0; c < 3; ++c) out.at(x, y, c) = srgb_to_linear(small.at(x, y, small.channels >= 3 ? c : 0));
   return out;
 }
 

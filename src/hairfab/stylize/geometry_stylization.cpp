@@ -424,4 +424,19 @@ std::vector<float> read_wisp_profile(const std::filesystem::path& path) {
   return parse_wisp_profile(text, path.string());
 }
 
+std::vector<char> thin_faces(const TriMesh& mesh, double min_wall) {
+  const RayCaster caster(mesh);
+  const auto [lo, hi] = mesh.bounds();
+  const float t_min = float(1e-6 * (hi - lo).cast<double>().norm());
+  std::vector<char> thin(mesh.num_faces(), 0);
+  parallel_for(0, mesh.num_faces(), [&](std::size_t f) {
+    const Vec3f n = mesh.face_normal(f);
+    if (!(n.squaredNorm() > 0.f)) return;
+    const Face& t = mesh.faces[f];
+    const Vec3f c = (mesh.positions[t[0]] + mesh.positions[t[1]] + mesh.positions[t[2]]) / 3.f;
+    thin[f] = caster.intersect(c, -n.normalized(), t_min, float(min_wall), std::uint32_t(f)).has_value();
+  }, 256);
+  return thin;
+}
+
 }  // namespace hairfab

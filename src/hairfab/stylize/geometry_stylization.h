@@ -183,6 +183,15 @@ struct DisplacementResult {
 DisplacementResult displace_along_normals(const TriMesh& mesh, const std::vector<float>& displacements,
                                           const GeometryStylizeOptions& options = {});
 
+// Faces thinner than min_wall (mesh units), measured as
+// check_printability measures wall thickness: one inward ray from the
+// face's centroid (skipping the face itself), whose first hit is the
+// opposite wall. Deep, narrow wisps (stripes that converge, e.g. at a
+// crown) become fins a print cannot hold; the pipeline lowers the
+// displacement of these faces' vertices until they are thick enough.
+// Throws InvalidData for an invalid mesh or one without faces.
+std::vector<char> thin_faces(const TriMesh& mesh, double min_wall);
+
 // The user wisp profile from a text file: numbers separated by whitespace or
 // newlines, '#' starts a comment to the end of the line. The values are the
 // profile at evenly spaced x in [0, 1] (first at x = 0, last at x = 1),

@@ -248,15 +248,49 @@ StylizeMeshResult stylize_mesh(const TriMesh& proxy, std::span<const Camera> cam
   }
   std::vector<Eigen::Vector3f> plain_high = colors.high;
 
-  // 3-7. Coupled mesh-view iterations on the high band of the hair.
+  // 3-7. Coupled mesh-view iterations on the high band of the hair. The
+  // views for the tensors and the 2D filter, shrunk to tensor_max_width:
+  // their cameras scaled (COLMAP's continuous pixel coordinates scale
+  // exactly), the samples' pixels too, the pixel parameters with them.
   std::vector<float> high = flatten(colors.high);
-  std::vector<Image> current(images.begin(), images.end());
-  StylizeImageOptions view_filter;
-  view_filter.tensor = options.tensor;
-  view_filter.lic = options.lic;
-  view_filter.shock = options.shock;
-  view_filter.iterations = 1;
-  view_filter.antialias_sigma_px = 0;
+  std::vector<Image> current(nviews), small_masks(nviews);
+  std::vector<const Image*> small_mask_ptrs(nviews, nullptr);
+  std::vector<Camera> small_cameras(cameras.begin(), cameras.end());
+  std::vector<StylizeImageOptions> view_filter(nviews);
+  std::vector<StructureTensorOptions> view_tensor(nviews, options.tensor);
+  VertexViews small_views = views;
+  {
+    ScopedStage stage(run, "view_resize");
+    std::vector<Eigen::Vector2f> factor(nviews, Eigen::Vector2f::Ones());
+    for (std::size_t j = 0; j < nviews; ++j) {
+      const Camera& cam = cameras[j];
+      double s = 1.0;
+      if (options.tensor_max_width > 0 && cam.width > options.tensor_max_width)
+        s = double(options.tensor_max_width) / cam.width;
+      const int w = std::max(1, int(std::lround(cam.width * s))), h = std::max(1, int(std::lround(cam.height * s)));
+      const double sx = double(w) / cam.width, sy = double(h) / cam.height;
+      factor[j] = Eigen::Vector2f(float(sx), float(sy));
+      Camera& small = small_cameras[j];
+      small.width = w, small.height = h;
+      small.fx *= sx, small.cx *= sx, small.fy *= sy, small.cy *= sy;
+      current[j] = s < 1.0 ? resize_area(images[j], w, h) : images[j];
+      if (mask_ptrs[j]) {
+        small_masks[j] = s < 1.0 ? resize_area(*mask_ptrs[j], w, h) : *mask_ptrs[j];
+        for (float& m : small_masks[j].data) m = m > 0.5f ? 1.f : 0.f;
+        small_mask_ptrs[j] = &small_masks[j];
+      }
+      StylizeImageOptions& f = view_filter[j];
+      f.tensor.sigma_d = options.tensor.sigma_d * s;
+      f.lic = options.lic;
+      f.lic.sigma_t = options.lic.sigma_t * s;
+      f.shock.sigma_g = std::max(0.3, options.shock.sigma_g * s);
+      f.shock.radius = options.shock.radius * s;
+      f.iterations = 1;
+      f.antialias_sigma_px = 0;
+      view_tensor[j].sigma_d = options.tensor.sigma_d * s;
+    }
+    for (ViewSample& sample : small_views.samples) sample.pixel = sample.pixel.cwiseProduct(factor[sample.view]);
+  }
   MeshFilterField field{mesh, topology, result.tensors, views.pixel_size, &active};
   field.step = mean_edge_length(mesh);
   std::vector<float> beta(nv, 0.f);
@@ -265,11 +299,11 @@ StylizeMeshResult stylize_mesh(const TriMesh& proxy, std::span<const Camera> cam
     std::vector<Image> tensors(nviews);
     {
       ScopedStage stage(run, "view_tensors");
-      for (std::size_t j = 0; j < nviews; ++j) tensors[j] = structure_tensor(current[j], options.tensor);
+      for (std::size_t j = 0; j < nviews; ++j) tensors[j] = structure_tensor(current[j], view_tensor[j]);
     }
     {
       ScopedStage stage(run, "transfer");
-      result.tensors = transfer_tensors(mesh, cameras, tensors, views);
+      result.tensors = transfer_tensors(mesh, small_cameras, tensors, small_views);
     }
     progress.advance();
     {
@@ -294,7 +328,8 @@ StylizeMeshResult stylize_mesh(const TriMesh& proxy, std::span<const Camera> cam
     progress.advance();
     if (options.couple_views && it + 1 < options.iterations) {
       ScopedStage stage(run, "view_stylize");
-      for (std::size_t j = 0; j < nviews; ++j) current[j] = stylize_image(current[j], view_filter, mask_ptrs[j]);
+      for (std::size_t j = 0; j < nviews; ++j)
+        current[j] = stylize_image(current[j], view_filter[j], small_mask_ptrs[j]);
     }
     progress.advance();
   }
@@ -345,6 +380,35 @@ StylizeMeshResult stylize_mesh(const TriMesh& proxy, std::span<const Camera> cam
     }
     DisplacementResult displaced = displace_along_normals(mesh, d, options.displacement);
     limited = displaced.limited_vertices;
+    // Walls thinner than the print's minimum (the check's own measure):
+    // the displacement of their vertices and one-rings is halved, up to
+    // four times, then removed.
+    const double min_wall = PrintabilityOptions{}.min_wall_mm / report.mm_per_unit;
+    std::vector<char> reduced(nv, 0);
+    for (int round = 0; round < 5; ++round) {
+      const std::vector<char> thin = thin_faces(displaced.mesh, min_wall);
+      std::vector<char> mark(nv, 0);
+      for (std::size_t f = 0; f < thin.size(); ++f)
+        if (thin[f])
+          for (std::uint32_t v : mesh.faces[f]) mark[v] = displaced.displacements[v] != 0.f;
+      std::size_t marked = 0;
+      for (std::size_t v = 0; v < nv; ++v) marked += mark[v];
+      if (marked == 0) break;
+      std::vector<char> ring = mark;
+      for (std::size_t v = 0; v < nv; ++v)
+        if (mark[v])
+          for (std::uint32_t u : topology.vertex_neighbors(std::uint32_t(v))) ring[u] = 1;
+      for (std::size_t v = 0; v < nv; ++v)
+        if (ring[v] && displaced.displacements[v] != 0.f) {
+          d[v] = round < 4 ? 0.5f * displaced.displacements[v] : 0.f;
+          reduced[v] = 1;
+        }
+      displaced = displace_along_normals(mesh, d, options.displacement);
+    }
+    std::size_t thin_limited = 0;
+    for (std::size_t v = 0; v < nv; ++v) thin_limited += reduced[v];
+    run->set_counter("thin_limited_vertices", std::int64_t(thin_limited));
+    limited = std::max(limited, displaced.limited_vertices) + thin_limited;
     double sum_d = 0;
     for (std::size_t v = 0; v < nv; ++v)
       if (result.hair[v]) sum_d += std::abs(displaced.displacements[v]);

@@ -87,6 +87,10 @@ struct StylizeMeshOptions {
   // Coupled mesh-view stylization (sec. 6.4): the views are stylized with
   // the 2D filter too, and each iteration's tensors come from them.
   bool couple_views = true;
+  // The view tensors and the coupled 2D filter run on the views shrunk to
+  // at most this width, their pixel parameters scaled alike (0 = full
+  // size). The colors are always sampled at full size.
+  int tensor_max_width = 1296;
   bool geometry = true;
   GeometryStylizeOptions displacement;
   // Smoothing of the displacements along the tangents (sec. 7 "to reduce
@@ -119,6 +123,10 @@ struct StylizeMeshOptions {
     v("couple_views", s.couple_views,
       {.help = "stylize the views too and take each iteration's tensors from them (off: the photos' tensors)",
        .ref = "Echevarria et al. 2014 sec. 6.4, Fig. 10"});
+    v("tensor_max_width", s.tensor_max_width,
+      {.min = 0, .max = 100'000, .unit = "px",
+       .help = "views shrink to this width for the tensors and the coupled 2D filter (0 = full size)",
+       .ref = "ours: the tensor field is low-frequency (Echevarria et al. 2014 sec. 6.3); half the paper's 2592 px"});
     v("geometry", s.geometry, {.help = "displace the hair along its normals (off: colors only)",
                                .ref = "Echevarria et al. 2014 sec. 7", .flag = "no-geometry"});
     v("displacement", s.displacement);
@@ -151,10 +159,7 @@ struct StylizeMeshReport {
   static void fields(Self& s, V& v) {
     v("mm_per_unit", s.mm_per_unit);
     v("check", s.check);
-    v("stages", s.run.stages);
-    v("counters", s.run.counters);
-    v("metrics", s.run.metrics);
-    v("events", s.run.events);
+    Report::run_fields(s.run, v);
     v("total_seconds", s.total_seconds, {.unit = "s"});
     v("options", s.options);
   }

@@ -61,6 +61,20 @@ inline Image photograph_striped_sphere(const Camera& cam, double radius = 1.0, i
   return im;
 }
 
+// The sphere's mask in that photo (1 where the pixel centre's ray hits it).
+inline Image striped_sphere_mask(const Camera& cam, double radius = 1.0) {
+  Image im(cam.width, cam.height, 1);
+  const Eigen::Vector3d c = cam.center();
+  parallel_for(0, std::size_t(cam.height), [&](std::size_t y) {
+    for (int x = 0; x < cam.width; ++x) {
+      const Eigen::Vector3d d = cam.ray_direction({x + 0.5, double(y) + 0.5});
+      const double b = c.dot(d);
+      im.at(x, int(y)) = b * b - (c.squaredNorm() - radius * radius) > 0 ? 1.f : 0.f;
+    }
+  });
+  return im;
+}
+
 // A closed latitude-longitude sphere: `rings` rings of `segments` vertices
 // between the poles (rings * segments + 2 vertices), outward faces.
 inline TriMesh make_uv_sphere(float radius, int rings, int segments) {

@@ -78,6 +78,17 @@ struct Report {
   std::size_t count_events(std::string_view code) const;
   // The first event with this code, or null.
   const ReportEvent* find_event(std::string_view code) const;
+
+  // Declares the stages, counters, metrics and events as fields of a
+  // pipeline's own report (its fields() calls this on its Report), so they
+  // appear at the top level of its JSON.
+  template <class R, class V>
+  static void run_fields(R& run, V& v) {
+    v("stages", run.stages);
+    v("counters", run.counters);
+    v("metrics", run.metrics);
+    v("events", run.events);
+  }
 };
 
 // Times a scope into report->stages (when not null) and logs the stage's
