@@ -169,20 +169,17 @@ StylizeMeshResult stylize_mesh(const TriMesh& proxy, std::span<const Camera> cam
   if (options.hair_mask_from_views && std::all_of(mask_ptrs.begin(), mask_ptrs.end(), [](auto* p) { return !p; }))
     throw InvalidArgument("hair_mask_from_views", "needs hair masks, and no view has one");
 
-  // 1. Visibility and foreshortening.
-  {
-    ScopedStage stage(run, "views");
-    result.views = compute_vertex_views(mesh, cameras, mask_ptrs, options.views);
-  }
-  progress.advance();
-  const VertexViews& views = result.views;
-
-  // The hair region.
+  // 1. Visibility and foreshortening; the hair region. From the views:
+  // hair = inside the best view's mask, decided on the views without masks
+  // (which drop hair vertices outside them), then the views again.
   result.hair.assign(nv, 1);
   if (options.hair_mask_from_views) {
+    ScopedStage stage(run, "hair_region");
+    const VertexViews unmasked = compute_vertex_views(mesh, cameras, {}, options.views);
     for (std::size_t v = 0; v < nv; ++v) {
-      if (!views.seen(v)) continue;
-      const ViewSample& s = views.best_sample(v);
+      result.hair[v] = 0;  // unseen: no view says it is hair
+      if (!unmasked.seen(v)) continue;
+      const ViewSample& s = unmasked.best_sample(v);
       const Image* m = mask_ptrs[s.view];
       result.hair[v] = !m || in_mask(m, m->width, m->height, s.pixel.x() - 0.5f, s.pixel.y() - 0.5f);
     }
@@ -191,6 +188,12 @@ StylizeMeshResult stylize_mesh(const TriMesh& proxy, std::span<const Camera> cam
   } else if (!mesh.hair_mask.empty()) {
     for (std::size_t v = 0; v < nv; ++v) result.hair[v] = mesh.hair_mask[v] > 0.5f;
   }
+  {
+    ScopedStage stage(run, "views");
+    result.views = compute_vertex_views(mesh, cameras, mask_ptrs, options.views);
+  }
+  progress.advance();
+  const VertexViews& views = result.views;
   std::vector<char> active(nv, 0);
   std::size_t hair_count = 0, unseen = 0, unseen_hair = 0;
   for (std::size_t v = 0; v < nv; ++v) {

@@ -151,6 +151,41 @@ TEST(StylizeMesh, AViewThatSeesNoHairIsReportedAndNoHairAtAllIsAnError) {
   }
 }
 
+TEST(StylizeMesh, HairRegionFromTheViewsMasks) {
+  Capture c = sphere_capture(4, 96);
+  c.proxy.hair_mask.clear();
+  // Masks of the sphere's upper half (y > 0.3): the "hair".
+  std::vector<Image> masks;
+  for (const Camera& cam : c.cameras) {
+    Image m(cam.width, cam.height, 1);
+    const Eigen::Vector3d o = cam.center();
+    for (int y = 0; y < cam.height; ++y)
+      for (int x = 0; x < cam.width; ++x) {
+        const Eigen::Vector3d d = cam.ray_direction({x + 0.5, y + 0.5});
+        const double b = o.dot(d), disc = b * b - (o.squaredNorm() - 1.0);
+        m.at(x, y) = disc > 0 && (o + (-b - std::sqrt(disc)) * d).y() > 0.3 ? 1.f : 0.f;
+      }
+    masks.push_back(std::move(m));
+  }
+  StylizeMeshOptions o;
+  o.geometry = false;
+  o.iterations = 1;
+  o.hair_mask_from_views = true;
+  o.mask_erosion_px = 0;
+  const StylizeMeshResult r = stylize_mesh(c.proxy, c.cameras, c.images, masks, o);
+  std::size_t agree = 0, counted = 0;
+  for (std::size_t v = 0; v < r.mesh.num_vertices(); ++v) {
+    const float y = c.proxy.positions[v].y();
+    if (std::abs(y - 0.3f) < 0.1f) continue;  // the border, within a few edges
+    ++counted;
+    agree += bool(r.hair[v]) == (y > 0.3f);
+  }
+  EXPECT_GT(double(agree) / double(counted), 0.99) << agree << " of " << counted;
+  ASSERT_EQ(r.mesh.hair_mask.size(), r.mesh.num_vertices());
+  o.hair_mask_from_views = true;
+  EXPECT_THROW(stylize_mesh(c.proxy, c.cameras, c.images, {}, o), InvalidArgument);  // needs masks
+}
+
 TEST(StylizeMesh, BlendZeroGivesThePlainInitialization) {
   Capture c = sphere_capture(3, 64);
   StylizeMeshOptions o;
