@@ -19,47 +19,23 @@ namespace {
 // n x n quads on [0, 1]^2 at z = 0, each split along an alternating diagonal;
 // interior vertices jittered by up to `jitter` of a cell (irregular
 // triangulation of a plane). Normals +z.
+// (Its own jitter, not make_grid_mesh's: interior only, in cells, x first.)
 TriMesh make_flat_grid(int n, float jitter, unsigned seed = 5) {
+  const float h = 1.f / float(n);
+  TriMesh m = testing::make_grid_mesh(n, n, h, 0.f, 0, testing::GridDiagonals::kAlternateMainFirst);
   std::mt19937 rng(seed);
   std::uniform_real_distribution<float> u(-1.f, 1.f);
-  TriMesh m;
-  const float h = 1.f / float(n);
-  for (int j = 0; j <= n; ++j)
-    for (int i = 0; i <= n; ++i) {
-      const bool interior = i > 0 && i < n && j > 0 && j < n;
-      const float dx = interior ? jitter * h * u(rng) : 0.f, dy = interior ? jitter * h * u(rng) : 0.f;
-      m.positions.emplace_back(float(i) * h + dx, float(j) * h + dy, 0.f);
-    }
-  auto id = [&](int i, int j) { return std::uint32_t(j * (n + 1) + i); };
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) {
-      if ((i + j) % 2 == 0) {
-        m.faces.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
-        m.faces.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
-      } else {
-        m.faces.push_back({id(i, j), id(i + 1, j), id(i, j + 1)});
-        m.faces.push_back({id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)});
-      }
+  for (int j = 1; j < n; ++j)
+    for (int i = 1; i < n; ++i) {
+      Vec3f& p = m.positions[std::size_t(j * (n + 1) + i)];
+      const float dx = jitter * h * u(rng), dy = jitter * h * u(rng);
+      p += Vec3f(dx, dy, 0.f);
     }
   return m;
 }
 
 // Open cylinder of radius 1 around z, `segs` segments, `rings` bands on z in [0, 1].
-TriMesh make_cylinder(int segs, int rings) {
-  TriMesh m;
-  for (int r = 0; r <= rings; ++r)
-    for (int s = 0; s < segs; ++s) {
-      const float a = 2.f * float(M_PI) * float(s) / float(segs);
-      m.positions.emplace_back(std::cos(a), std::sin(a), float(r) / float(rings));
-    }
-  auto id = [&](int r, int s) { return std::uint32_t(r * segs + (s % segs)); };
-  for (int r = 0; r < rings; ++r)
-    for (int s = 0; s < segs; ++s) {
-      m.faces.push_back({id(r, s), id(r, s + 1), id(r + 1, s + 1)});
-      m.faces.push_back({id(r, s), id(r + 1, s + 1), id(r + 1, s)});
-    }
-  return m;
-}
+TriMesh make_cylinder(int segs, int rings) { return testing::make_cylinder_mesh(1.f, 0.f, 1.f, segs, rings); }
 
 // A face whose plane holds p (to 1e-5) and whose triangle contains it.
 SurfacePoint locate_planar(const TriMesh& m, const Vec3f& p) {

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "hairfab/geometry/surface_trace.h"
+#include "hairfab/testing/testing.h"
 #include "hairfab/util/error.h"
 
 namespace hairfab {
@@ -14,19 +15,10 @@ namespace {
 using Vec3d = Eigen::Vector3d;
 constexpr double kPi = 3.14159265358979323846;
 
+// n x n grid in z = 0 of side `size`, centred; faces counter-clockwise from +z.
 TriMesh make_grid(int n, float size) {
-  TriMesh m;
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i)
-      m.positions.emplace_back(size * (float(i) / (n - 1) - 0.5f), size * (float(j) / (n - 1) - 0.5f), 0.f);
-  for (int j = 0; j + 1 < n; ++j)
-    for (int i = 0; i + 1 < n; ++i) {
-      const std::uint32_t a = j * n + i, b = a + 1, c = a + n, d = c + 1;
-      m.faces.push_back({a, b, d});
-      m.faces.push_back({a, d, c});
-    }
-  m.compute_vertex_normals();
-  return m;
+  return testing::transformed(testing::make_grid_mesh(n - 1, n - 1, size / float(n - 1)), Eigen::Matrix3f::Identity(),
+                              Vec3f(-size / 2, -size / 2, 0.f));
 }
 
 // A tensor in the z = 0 plane whose tangent is at angle phi from +x.

@@ -35,19 +35,7 @@ constexpr double kPi = 3.14159265358979323846;
 
 // A flat grid of (nx + 1) x (ny + 1) vertices at (i, j, 0), unit spacing,
 // normals +z. The hair runs along x: stripes of `width` rows (wisps).
-TriMesh make_grid(int nx, int ny) {
-  TriMesh m;
-  for (int j = 0; j <= ny; ++j)
-    for (int i = 0; i <= nx; ++i) m.positions.emplace_back(float(i), float(j), 0.f);
-  auto id = [&](int i, int j) { return std::uint32_t(j * (nx + 1) + i); };
-  for (int j = 0; j < ny; ++j)
-    for (int i = 0; i < nx; ++i) {
-      m.faces.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
-      m.faces.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
-    }
-  m.normals.assign(m.positions.size(), Vec3f(0, 0, 1));
-  return m;
-}
+TriMesh make_grid(int nx, int ny) { return testing::make_grid_mesh(nx, ny); }
 
 constexpr int kNx = 30, kWidth = 10;
 // Stripe values (V_high per wisp), from y = 0 up. Mostly |V| = 1, so the

@@ -41,23 +41,7 @@ Image stripe_image(int w, int h, float noise, unsigned seed = 1) {
 // in index space (x right, y down), optionally jittered, two triangles per
 // cell with alternating diagonals.
 TriMesh grid_mesh(int w, int h, float jitter = 0.f, unsigned seed = 7) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<float> u(-jitter, jitter);
-  TriMesh m;
-  for (int j = 0; j < h; ++j)
-    for (int i = 0; i < w; ++i) m.positions.emplace_back(float(i) + u(rng), float(j) + u(rng), 0.f);
-  auto id = [&](int i, int j) { return std::uint32_t(j * w + i); };
-  for (int j = 0; j + 1 < h; ++j)
-    for (int i = 0; i + 1 < w; ++i) {
-      if ((i + j) % 2) {
-        m.faces.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
-        m.faces.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
-      } else {
-        m.faces.push_back({id(i, j), id(i + 1, j), id(i, j + 1)});
-        m.faces.push_back({id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)});
-      }
-    }
-  return m;
+  return testing::make_grid_mesh(w - 1, h - 1, 1.f, jitter, seed, testing::GridDiagonals::kAlternateAntiFirst);
 }
 
 // The image tensor at each vertex's (x, y), turned into 3D on the plane.

@@ -12,6 +12,7 @@
 
 #include "hairfab/core/mesh_topology.h"
 #include "hairfab/orient/structure_tensor.h"
+#include "hairfab/testing/testing.h"
 #include "hairfab/util/error.h"
 
 namespace hairfab {
@@ -22,18 +23,7 @@ constexpr float kPi = 3.14159265358979f;
 // A w x h grid on the plane z = 0, vertex (i, j) at pixel centre (i, j)
 // (index space, x right, y down), optionally jittered.
 TriMesh plane_grid(int w, int h, float jitter = 0.f, unsigned seed = 7) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<float> u(-jitter, jitter);
-  TriMesh m;
-  for (int j = 0; j < h; ++j)
-    for (int i = 0; i < w; ++i) m.positions.emplace_back(float(i) + u(rng), float(j) + u(rng), 0.f);
-  auto id = [&](int i, int j) { return std::uint32_t(j * w + i); };
-  for (int j = 0; j + 1 < h; ++j)
-    for (int i = 0; i + 1 < w; ++i) {
-      m.faces.push_back({id(i, j), id(i + 1, j), id(i, j + 1)});
-      m.faces.push_back({id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)});
-    }
-  return m;
+  return testing::make_grid_mesh(w - 1, h - 1, 1.f, jitter, seed, testing::GridDiagonals::kAnti);
 }
 
 struct PlaneCase {

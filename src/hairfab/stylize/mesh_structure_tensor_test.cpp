@@ -7,6 +7,7 @@
 #include <cmath>
 #include <random>
 
+#include "hairfab/testing/testing.h"
 #include "hairfab/util/error.h"
 
 namespace hairfab {
@@ -17,36 +18,13 @@ constexpr double kPi = 3.14159265358979323846;
 
 // n x n grid in z = 0 of side `size`, centred; faces counter-clockwise from +z.
 TriMesh make_grid(int n, float size) {
-  TriMesh m;
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i)
-      m.positions.emplace_back(size * (float(i) / (n - 1) - 0.5f), size * (float(j) / (n - 1) - 0.5f), 0.f);
-  for (int j = 0; j + 1 < n; ++j)
-    for (int i = 0; i + 1 < n; ++i) {
-      const std::uint32_t a = j * n + i, b = a + 1, c = a + n, d = c + 1;
-      m.faces.push_back({a, b, d});
-      m.faces.push_back({a, d, c});
-    }
-  m.compute_vertex_normals();
-  return m;
+  return testing::transformed(testing::make_grid_mesh(n - 1, n - 1, size / float(n - 1)), Eigen::Matrix3f::Identity(),
+                              Vec3f(-size / 2, -size / 2, 0.f));
 }
 
 // Open cylinder of radius r about z, `around` x `along` vertices, outward faces.
 TriMesh make_cylinder(float r, float height, int around, int along) {
-  TriMesh m;
-  for (int j = 0; j < along; ++j)
-    for (int i = 0; i < around; ++i) {
-      const float a = 2 * float(kPi) * i / around;
-      m.positions.emplace_back(r * std::cos(a), r * std::sin(a), height * (float(j) / (along - 1) - 0.5f));
-    }
-  for (int j = 0; j + 1 < along; ++j)
-    for (int i = 0; i < around; ++i) {
-      const std::uint32_t a = j * around + i, b = j * around + (i + 1) % around, c = a + around, d = b + around;
-      m.faces.push_back({a, b, d});
-      m.faces.push_back({a, d, c});
-    }
-  m.compute_vertex_normals();
-  return m;
+  return testing::make_cylinder_mesh(r, -height / 2, height / 2, around, along - 1);
 }
 
 double line_angle_deg(const Vec3d& a, const Vec3d& b) {

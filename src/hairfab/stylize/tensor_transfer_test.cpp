@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "hairfab/orient/structure_tensor.h"
+#include "hairfab/testing/testing.h"
 #include "hairfab/util/error.h"
 
 namespace hairfab {
@@ -19,19 +20,9 @@ constexpr double kPi = 3.14159265358979323846;
 // clockwise from +z; then rotated and moved.
 TriMesh make_plane(int n, float size, const Eigen::Matrix3f& rotation = Eigen::Matrix3f::Identity(),
                    const Vec3f& offset = Vec3f::Zero()) {
-  TriMesh m;
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i)
-      m.positions.push_back(rotation * Vec3f(size * (float(i) / (n - 1) - 0.5f), size * (float(j) / (n - 1) - 0.5f), 0.f) +
-                            offset);
-  for (int j = 0; j + 1 < n; ++j)
-    for (int i = 0; i + 1 < n; ++i) {
-      const std::uint32_t a = j * n + i, b = a + 1, c = a + n, d = c + 1;
-      m.faces.push_back({a, b, d});
-      m.faces.push_back({a, d, c});
-    }
-  m.compute_vertex_normals();
-  return m;
+  const TriMesh centred = testing::transformed(testing::make_grid_mesh(n - 1, n - 1, size / float(n - 1)),
+                                               Eigen::Matrix3f::Identity(), Vec3f(-size / 2, -size / 2, 0.f));
+  return testing::transformed(centred, rotation, offset);
 }
 
 // What camera sees of the plane (point p0, normal n) painted with stripes

@@ -149,6 +149,87 @@ inline TriMesh make_icosphere(float radius, int levels) {
   return m;
 }
 
+// How make_grid_mesh splits each cell into two triangles. With the cell's
+// corners a = (i, j), b = (i + 1, j), c = (i, j + 1), d = (i + 1, j + 1):
+enum class GridDiagonals {
+  kMain,                // every cell along a-d: {a, b, d}, {a, d, c}
+  kAnti,                // every cell along b-c: {a, b, c}, {b, d, c}
+  kAlternateMainFirst,  // a-d where i + j is even, b-c where odd
+  kAlternateAntiFirst,  // b-c where i + j is even, a-d where odd
+};
+
+// A flat grid of nx x ny cells, (nx + 1) x (ny + 1) vertices, in z = 0:
+// vertex (i, j) has index j * (nx + 1) + i and sits at (spacing i,
+// spacing j, 0), moved by up to `jitter` (absolute, uniform, every vertex,
+// boundary included) on x and y. The jitter is std::mt19937(seed) with
+// uniform_real_distribution(-jitter, jitter), drawn vertex by vertex in
+// index order, y before x (what the tests' former emplace_back(x + u(rng),
+// y + u(rng), 0) gave under GCC); none is drawn when jitter is 0. Faces are
+// counter-clockwise seen from +z; normals are +z.
+inline TriMesh make_grid_mesh(int nx, int ny, float spacing = 1.f, float jitter = 0.f, unsigned seed = 7,
+                              GridDiagonals diagonals = GridDiagonals::kMain) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u(-jitter, jitter);
+  TriMesh m;
+  for (int j = 0; j <= ny; ++j)
+    for (int i = 0; i <= nx; ++i) {
+      float dy = 0.f, dx = 0.f;
+      if (jitter != 0.f) {
+        dy = u(rng);
+        dx = u(rng);
+      }
+      m.positions.emplace_back(float(i) * spacing + dx, float(j) * spacing + dy, 0.f);
+    }
+  const auto id = [&](int i, int j) { return std::uint32_t(j * (nx + 1) + i); };
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const std::uint32_t a = id(i, j), b = id(i + 1, j), c = id(i, j + 1), d = id(i + 1, j + 1);
+      bool along_ad = diagonals == GridDiagonals::kMain;
+      if (diagonals == GridDiagonals::kAlternateMainFirst) along_ad = (i + j) % 2 == 0;
+      if (diagonals == GridDiagonals::kAlternateAntiFirst) along_ad = (i + j) % 2 != 0;
+      if (along_ad) {
+        m.faces.push_back({a, b, d});
+        m.faces.push_back({a, d, c});
+      } else {
+        m.faces.push_back({a, b, c});
+        m.faces.push_back({b, d, c});
+      }
+    }
+  m.normals.assign(m.positions.size(), Vec3f(0, 0, 1));
+  return m;
+}
+
+// The mesh with every vertex p moved to rotation * p + offset; normals,
+// when it has them, recomputed (compute_vertex_normals).
+inline TriMesh transformed(TriMesh m, const Eigen::Matrix3f& rotation, const Vec3f& offset) {
+  for (Vec3f& p : m.positions) p = rotation * p + offset;
+  if (!m.normals.empty()) m.compute_vertex_normals();
+  return m;
+}
+
+// Open cylinder of `radius` about z from z_lo to z_hi: bands + 1 rings of
+// `around` vertices, vertex (s, r) (index r * around + s) at angle
+// 2 pi s / around and z = z_lo + (z_hi - z_lo) r / bands; two triangles per
+// quad, {(s, r), (s + 1, r), (s + 1, r + 1)} and {(s, r), (s + 1, r + 1),
+// (s, r + 1)}, facing outward. Normals computed.
+inline TriMesh make_cylinder_mesh(float radius, float z_lo, float z_hi, int around, int bands) {
+  TriMesh m;
+  for (int r = 0; r <= bands; ++r)
+    for (int s = 0; s < around; ++s) {
+      const float a = 2.f * float(M_PI) * float(s) / float(around);
+      m.positions.emplace_back(radius * std::cos(a), radius * std::sin(a),
+                               z_lo + (z_hi - z_lo) * (float(r) / float(bands)));
+    }
+  const auto id = [&](int s, int r) { return std::uint32_t(r * around + s % around); };
+  for (int r = 0; r < bands; ++r)
+    for (int s = 0; s < around; ++s) {
+      m.faces.push_back({id(s, r), id(s + 1, r), id(s + 1, r + 1)});
+      m.faces.push_back({id(s, r), id(s + 1, r + 1), id(s, r + 1)});
+    }
+  m.compute_vertex_normals();
+  return m;
+}
+
 // Runs parse on every prefix of bytes (truncation at every position). Each
 // call must either succeed or throw hairfab::Error; anything else (another
 // exception type, a crash under ASan) fails the test.
