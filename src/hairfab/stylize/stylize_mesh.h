@@ -3,6 +3,8 @@
 // fabrication", ACM TOG 33(4)) sections 5-7, on irregular triangle meshes.
 //
 // Stages, in this order (each one file pair; the report's stage names):
+//   hair_region with hair_mask_from_views: hair = inside the best view's
+//               mask (on the views without masks)
 //   views       which views see each vertex, foreshortening omega, the best
 //               view, the pixel size on the mesh (vertex_views.h; sec. 5.1)
 //   bands       each photo in HSV (chroma-disc form), DoG-split into low and
@@ -10,6 +12,9 @@
 //   colors      low band = omega-weighted average over the views (eq. 1),
 //               high band from the best view, contrast equalization (eq. 2)
 //               and the global boost (color_init.h; secs. 5.1-5.3)
+//   view_resize the views for the tensors and the coupled 2D filter, shrunk
+//               to tensor_max_width (the tensor field is low-frequency,
+//               sec. 6.3), cameras and pixel parameters scaled alike
 //   per iteration i = 1..iterations (sec. 6.4, Fig. 10: coupled mesh-view):
 //     view_tensors  the structure tensor of every (current) view, sigma_d = 4
 //     transfer      back-projected onto the vertices' tangent planes and
@@ -50,7 +55,8 @@
 //                                            their component (mid gray)
 // Counters: vertices, hair_vertices, views, masks, unseen_vertices,
 // unseen_hair_vertices, gathered_vertices (summed over iterations),
-// limited_vertices. Metrics: mean_abs_displacement_mm,
+// limited_vertices (of which thin_limited_vertices: lowered where a wall got
+// thinner than the print's 0.8 mm). Metrics: mean_abs_displacement_mm,
 // max_displacement_mm, mean_beta (after the last gathering).
 #pragma once
 
