@@ -15,11 +15,7 @@ namespace {
 using Vec3d = Eigen::Vector3d;
 constexpr double kPi = 3.14159265358979323846;
 
-// n x n grid in z = 0 of side `size`, centred; faces counter-clockwise from +z.
-TriMesh make_grid(int n, float size) {
-  return testing::transformed(testing::make_grid_mesh(n - 1, n - 1, size / float(n - 1)), Eigen::Matrix3f::Identity(),
-                              Vec3f(-size / 2, -size / 2, 0.f));
-}
+TriMesh make_grid(int n, float size) { return testing::make_centred_grid_mesh(n, size); }
 
 // A tensor in the z = 0 plane whose tangent is at angle phi from +x.
 VertexTensor plane_tensor(double phi) {

@@ -16,11 +16,7 @@ namespace {
 using Vec3d = Eigen::Vector3d;
 constexpr double kPi = 3.14159265358979323846;
 
-// n x n grid in z = 0 of side `size`, centred; faces counter-clockwise from +z.
-TriMesh make_grid(int n, float size) {
-  return testing::transformed(testing::make_grid_mesh(n - 1, n - 1, size / float(n - 1)), Eigen::Matrix3f::Identity(),
-                              Vec3f(-size / 2, -size / 2, 0.f));
-}
+TriMesh make_grid(int n, float size) { return testing::make_centred_grid_mesh(n, size); }
 
 // Open cylinder of radius r about z, `around` x `along` vertices, outward faces.
 TriMesh make_cylinder(float r, float height, int around, int along) {

@@ -20,9 +20,7 @@ constexpr double kPi = 3.14159265358979323846;
 // clockwise from +z; then rotated and moved.
 TriMesh make_plane(int n, float size, const Eigen::Matrix3f& rotation = Eigen::Matrix3f::Identity(),
                    const Vec3f& offset = Vec3f::Zero()) {
-  const TriMesh centred = testing::transformed(testing::make_grid_mesh(n - 1, n - 1, size / float(n - 1)),
-                                               Eigen::Matrix3f::Identity(), Vec3f(-size / 2, -size / 2, 0.f));
-  return testing::transformed(centred, rotation, offset);
+  return testing::transformed(testing::make_centred_grid_mesh(n, size), rotation, offset);
 }
 
 // What camera sees of the plane (point p0, normal n) painted with stripes

@@ -207,6 +207,13 @@ inline TriMesh transformed(TriMesh m, const Eigen::Matrix3f& rotation, const Vec
   return m;
 }
 
+// An n x n vertex grid in z = 0 of side `size`, centred on the origin
+// (make_grid_mesh's main diagonals), faces counter-clockwise from +z.
+inline TriMesh make_centred_grid_mesh(int n, float size) {
+  return transformed(make_grid_mesh(n - 1, n - 1, size / float(n - 1)), Eigen::Matrix3f::Identity(),
+                     Vec3f(-size / 2, -size / 2, 0.f));
+}
+
 // Open cylinder of `radius` about z from z_lo to z_hi: bands + 1 rings of
 // `around` vertices, vertex (s, r) (index r * around + s) at angle
 // 2 pi s / around and z = z_lo + (z_hi - z_lo) r / bands; two triangles per
