@@ -47,22 +47,24 @@ Image stylize_contact_sheet(const TriMesh& mesh, std::span<const Camera> cameras
   for (std::size_t j : picks)
     tile_width = std::max(tile_width, int(std::lround(double(options.tile_height) * cameras[j].width /
                                                       cameras[j].height)));
-  Image sheet(2 * tile_width, int(shown) * options.tile_height, 3);
+  // Pairs (photo | render) side by side, two pairs per row beyond four views.
+  const int columns = shown > 4 ? 2 : 1, rows = int((shown + columns - 1) / columns);
+  Image sheet(2 * columns * tile_width, rows * options.tile_height, 3);
   std::fill(sheet.data.begin(), sheet.data.end(), 1.f);
   MeshRenderOptions ro;
   ro.samples_per_pixel = 2;
-  for (std::size_t row = 0; row < shown; ++row) {
-    const std::size_t j = picks[row];
+  for (std::size_t i = 0; i < shown; ++i) {
+    const std::size_t j = picks[i];
     const double s = double(options.tile_height) / cameras[j].height;
     const Camera small = scaled(cameras[j], s);
     const Image photo = resample_linear_rgb(photos[j], small.width, small.height);
     const Image render = render_mesh(mesh, small, ro);
-    const int y0 = int(row) * options.tile_height;
+    const int x0 = int(i % columns) * 2 * tile_width, y0 = int(i / columns) * options.tile_height;
     for (int y = 0; y < std::min(small.height, options.tile_height); ++y)
       for (int x = 0; x < std::min(small.width, tile_width); ++x)
         for (int c = 0; c < 3; ++c) {
-          sheet.at(x, y0 + y, c) = photo.at(x, y, c);
-          sheet.at(tile_width + x, y0 + y, c) = render.at(x, y, c);
+          sheet.at(x0 + x, y0 + y, c) = photo.at(x, y, c);
+          sheet.at(x0 + tile_width + x, y0 + y, c) = render.at(x, y, c);
         }
   }
   return sheet;

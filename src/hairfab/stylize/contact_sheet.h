@@ -17,7 +17,8 @@ struct ContactSheetOptions {
   int tile_height = 240;     // pixels per tile; photos are resampled to it
 };
 
-// Linear RGB image, rows of (photo | mesh render). photos: as stored
+// Linear RGB image of (photo | mesh render) pairs, one pair per row, two
+// beyond four views. photos: as stored
 // (sRGB-encoded values, decoded here), one per camera. Throws
 // InvalidArgument when the counts differ or there are no views.
 Image stylize_contact_sheet(const TriMesh& mesh, std::span<const Camera> cameras, std::span<const Image> photos,
