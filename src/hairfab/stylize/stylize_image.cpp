@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <string>
 
 #include "hairfab/core/color_space.h"
@@ -61,23 +62,27 @@ Image stylize_image(const Image& rgb, const StylizeImageOptions& options, const 
   for (int i = 0; i < options.iterations; ++i) {
     const std::string n = std::to_string(i + 1);
     {
-      ScopedStage stage(report, "tensor_" + n);
+      std::optional<ScopedStage> stage;  // timed (and logged) only for a caller that asks for a report
+      if (report) stage.emplace(report, "tensor_" + n);
       // The structure of the current (already smoothed) colors.
       Image current = out;
       if (i > 0) from_hue_circle(circle, current);
       tensor = structure_tensor(current, options.tensor);
     }
     {
-      ScopedStage stage(report, "lic_" + n);
+      std::optional<ScopedStage> stage;
+      if (report) stage.emplace(report, "lic_" + n);
       circle = line_integral_convolution(circle, tensor, options.lic, mask);
     }
     {
-      ScopedStage stage(report, "shock_" + n);
+      std::optional<ScopedStage> stage;
+      if (report) stage.emplace(report, "shock_" + n);
       circle = shock_filter(circle, kValueChannel, tensor, options.shock, mask);
     }
   }
   if (options.antialias_sigma_px > 0) {
-    ScopedStage stage(report, "antialias");
+    std::optional<ScopedStage> stage;
+    if (report) stage.emplace(report, "antialias");
     LicOptions antialias = options.lic;
     antialias.sigma_t = options.antialias_sigma_px;
     antialias.adapt_to_anisotropy = false;

@@ -133,7 +133,7 @@ struct StylizeMeshOptions {
       {.min = 0, .max = 100'000, .unit = "px",
        .help = "views shrink to this width for the tensors and the coupled 2D filter (0 = full size)",
        .ref = "ours: the tensor field is low-frequency (Echevarria et al. 2014 sec. 6.3); half the paper's 2592 px"});
-    v("geometry", s.geometry, {.help = "displace the hair along its normals (off: colors only)",
+    v("geometry", s.geometry, {.help = "displace the hair along its normals (this flag: colors only)",
                                .ref = "Echevarria et al. 2014 sec. 7", .flag = "no-geometry"});
     v("displacement", s.displacement);
     v("displacement_smoothing_px", s.displacement_smoothing_px,
