@@ -97,9 +97,18 @@ void bind_pipelines(py::module_& m) {
   register_options("stylize", {option_group<StylizeMeshOptions>()});
   m.def(
       "stylize",
-      [](const TriMesh& proxy, const fs::path& scene, const fs::path& masks, py::kwargs kwargs) {
+      [](const TriMesh& proxy, const fs::path& scene, const fs::path& masks, const std::string& profile,
+         py::kwargs kwargs) {
         StylizeMeshOptions options;
         apply_options(options, group_json(split_kwargs(kwargs), ""), "");
+        if (!profile.empty()) {  // as the CLI's --profile: box, sine or a profile file
+          if (const auto p = parse_enum<WispProfile>(profile); p && *p != WispProfile::kCurve) {
+            options.displacement.profile = *p;
+          } else {
+            options.displacement.profile = WispProfile::kCurve;
+            options.displacement.curve = read_wisp_profile(profile);
+          }
+        }
         StylizeMeshResult result;
         {
           py::gil_scoped_release release;
@@ -110,9 +119,10 @@ void bind_pipelines(py::module_& m) {
         }
         return py::make_tuple(std::move(result.mesh), report_dict(result.report));
       },
-      py::arg("mesh"), py::arg("scene"), py::arg("masks") = fs::path(),
+      py::arg("mesh"), py::arg("scene"), py::arg("masks") = fs::path(), py::arg("profile") = "",
       "Proxy TriMesh (closed; hair = its hair_mask) + capture folder (sparse/0, images/, masks/) -> "
       "(stylized, colored, displaced TriMesh, report dict) (Echevarria et al. 2014; "
+      "profile: box, sine or a wisp profile file, as the CLI's --profile; "
       "stylize/stylize_mesh.h). Options: hairfab.options('stylize') (iterations=3, "
       "displacement={'phi_mm': 3}, geometry=False, ...).");
 

@@ -419,6 +419,11 @@ def test_stylize_colors_a_proxy_from_a_capture(tmp_path, hairstyle, head):
     assert 0 <= colors.min() and colors.max() <= 1
     assert report["check"]["printable"] and report["counters"]["views"] == 8
     assert any(s["name"] == "gathering" for s in report["stages"])
+    (tmp_path / "tri.txt").write_text("# a triangle across the wisp\n0 1 0\n")
+    mesh2, _ = hairfab.stylize(head, out, iterations=1, profile=str(tmp_path / "tri.txt"), print_height_mm=50)
+    assert mesh2.num_vertices == head.num_vertices
+    with pytest.raises(hairfab.IoError):
+        hairfab.stylize(head, out, profile=str(tmp_path / "nope.txt"))
     with pytest.raises(hairfab.InvalidArgument):
         hairfab.stylize(head, out, iterations=0)
     with pytest.raises(hairfab.IoError):
