@@ -118,6 +118,14 @@ Camera Camera::look_at(const Eigen::Vector3d& eye, const Eigen::Vector3d& target
 
 Eigen::Vector3d Camera::center() const { return -rotation.transpose() * translation; }
 
+Camera Camera::resized(int new_width, int new_height) const {
+  Camera c = *this;
+  const double sx = double(new_width) / width, sy = double(new_height) / height;
+  c.width = new_width, c.height = new_height;
+  c.fx *= sx, c.cx *= sx, c.fy *= sy, c.cy *= sy;
+  return c;
+}
+
 Eigen::Vector3d Camera::world_to_camera(const Eigen::Vector3d& x) const {
   return rotation * x + translation;
 }

@@ -61,6 +61,10 @@ struct Camera {
 
   // Camera centre in world coordinates: -R^T t.
   Eigen::Vector3d center() const;
+  // The same camera for its image resampled to width x height: the
+  // intrinsics scale per axis (COLMAP's continuous pixel coordinates scale
+  // exactly); the distortion acts on the normalised plane and stays.
+  Camera resized(int new_width, int new_height) const;
   Eigen::Vector3d world_to_camera(const Eigen::Vector3d& x) const;
   // Pixel of a world point, distortion applied; nullopt when it is behind
   // the camera (z <= 0).

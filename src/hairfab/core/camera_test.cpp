@@ -199,3 +199,24 @@ TEST(Camera, ValidateRejectsBadFields) {
 
 }  // namespace
 }  // namespace hairfab
+
+namespace hairfab {
+namespace {
+
+TEST(Camera, ResizedProjectsToTheScaledPixel) {
+  Camera c = Camera::look_at({0.3, 0.2, 5}, {0, 0, 0}, {0, 1, 0}, 40, 640, 480);
+  c.model = CameraModel::kOpenCV;
+  c.k1 = -0.1, c.p2 = 0.002;
+  const Camera half = c.resized(320, 160);
+  EXPECT_EQ(half.width, 320);
+  EXPECT_EQ(half.height, 160);
+  for (const Eigen::Vector3d& x : {Eigen::Vector3d(0.4, -0.3, 0.2), Eigen::Vector3d(-1, 0.5, -0.5)}) {
+    const Eigen::Vector2d p = *c.project(x), q = *half.project(x);
+    EXPECT_NEAR(q.x(), p.x() * 0.5, 1e-9);
+    EXPECT_NEAR(q.y(), p.y() / 3.0, 1e-9);
+  }
+  EXPECT_EQ(half.center(), c.center());
+}
+
+}  // namespace
+}  // namespace hairfab

@@ -9,16 +9,6 @@
 namespace hairfab {
 namespace {
 
-// The camera with its image scaled by s (intrinsics scale, distortion acts
-// on the normalised plane and stays).
-Camera scaled(const Camera& camera, double s) {
-  Camera c = camera;
-  c.width = std::max(1, int(std::lround(camera.width * s)));
-  c.height = std::max(1, int(std::lround(camera.height * s)));
-  c.fx *= s, c.fy *= s, c.cx *= s, c.cy *= s;
-  return c;
-}
-
 // The photo at w x h (area averaged), decoded to linear RGB.
 Image resample_linear_rgb(const Image& photo, int w, int h) {
   const Image small = resize_area(photo, w, h);
@@ -56,7 +46,8 @@ Image stylize_contact_sheet(const TriMesh& mesh, std::span<const Camera> cameras
   for (std::size_t i = 0; i < shown; ++i) {
     const std::size_t j = picks[i];
     const double s = double(options.tile_height) / cameras[j].height;
-    const Camera small = scaled(cameras[j], s);
+    const Camera small = cameras[j].resized(std::max(1, int(std::lround(cameras[j].width * s))),
+                                            std::max(1, int(std::lround(cameras[j].height * s))));
     const Image photo = resample_linear_rgb(photos[j], small.width, small.height);
     const Image render = render_mesh(mesh, small, ro);
     const int x0 = int(i % columns) * 2 * tile_width, y0 = int(i / columns) * options.tile_height;

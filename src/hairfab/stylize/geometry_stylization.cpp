@@ -231,7 +231,9 @@ std::vector<float> wisp_displacements(const TriMesh& mesh, const MeshTopology& t
 }
 
 DisplacementResult displace_along_normals(const TriMesh& mesh, const std::vector<float>& displacements,
-                                          const GeometryStylizeOptions& options) {
+                                          const GeometryStylizeOptions& options, double min_wall) {
+  if (!(min_wall >= 0.0) || !std::isfinite(min_wall))
+    throw InvalidArgument("min_wall", "must be finite and >= 0, got " + std::to_string(min_wall));
   options.validate();
   mesh.validate();
   const std::size_t nv = mesh.num_vertices();
@@ -264,6 +266,8 @@ DisplacementResult displace_along_normals(const TriMesh& mesh, const std::vector
                       std::to_string(input.pairs[0].second) + "); repair it first");
   std::vector<char> input_degenerate(mesh.num_faces(), 0);
   for (std::uint32_t f : degenerate_faces(mesh)) input_degenerate[f] = 1;
+  const std::vector<char> input_thin =
+      min_wall > 0.0 && mesh.num_faces() > 0 ? thin_faces(mesh, min_wall) : std::vector<char>(mesh.num_faces(), 0);
 
   DisplacementResult result;
   result.mesh = mesh;
@@ -309,6 +313,12 @@ DisplacementResult displace_along_normals(const TriMesh& mesh, const std::vector
     }, 1024);
     for (std::uint32_t f = 0; f < mesh.num_faces(); ++f)
       if (inverted[f]) faces.push_back(f);
+    // Walls thinner than the print's minimum, the check's own measure.
+    if (min_wall > 0.0) {
+      const std::vector<char> thin = thin_faces(result.mesh, min_wall);
+      for (std::uint32_t f = 0; f < mesh.num_faces(); ++f)
+        if (thin[f] && !input_thin[f]) faces.push_back(f);
+    }
     std::vector<std::uint32_t> kept;
     for (std::uint32_t f : faces) {
       const Face& t = mesh.faces[f];

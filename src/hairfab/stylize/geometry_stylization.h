@@ -176,18 +176,20 @@ struct DisplacementResult {
 
 // Displaces every vertex by displacements[v] mesh.normals[v] and limits the
 // displacement where the mesh would self-intersect or get degenerate faces
-// (header comment, step 3). Throws InvalidArgument: size mismatch, a
-// non-finite displacement, bad options (only max_limit_rounds matters);
-// InvalidData: an invalid mesh, non-finite normals, or an input mesh that
-// already self-intersects.
+// (header comment, step 3) and, with min_wall > 0 (mesh units), where a
+// wall gets thinner than min_wall (thin_faces; walls thin in the input do
+// not count). Throws InvalidArgument: size mismatch, a non-finite
+// displacement, bad options (only max_limit_rounds matters); InvalidData: an
+// invalid mesh, non-finite normals, or an input mesh that already
+// self-intersects.
 DisplacementResult displace_along_normals(const TriMesh& mesh, const std::vector<float>& displacements,
-                                          const GeometryStylizeOptions& options = {});
+                                          const GeometryStylizeOptions& options = {}, double min_wall = 0.0);
 
 // Faces thinner than min_wall (mesh units), measured as
 // check_printability measures wall thickness: one inward ray from the
 // face's centroid (skipping the face itself), whose first hit is the
 // opposite wall. Deep, narrow wisps (stripes that converge, e.g. at a
-// crown) become fins a print cannot hold; the pipeline lowers the
+// crown) become fins a print cannot hold; displace_along_normals lowers the
 // displacement of these faces' vertices until they are thick enough.
 // Throws InvalidData for an invalid mesh or one without faces.
 std::vector<char> thin_faces(const TriMesh& mesh, double min_wall);

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <string>
 
+#include <opencv2/imgproc.hpp>
+
 #include "hairfab/core/color_space.h"
 #include "hairfab/core/mesh_topology.h"
 #include "hairfab/geometry/surface_trace.h"
@@ -72,61 +74,55 @@ Eigen::Vector3f at(const std::vector<float>& v, std::size_t i) {
   return {v[i * kChannels], v[i * kChannels + 1], v[i * kChannels + 2]};
 }
 
-// Vertices no view sees take the mean color of their seen (or already
-// filled) neighbours, ring by ring outwards; returns how many are left
-// (a component no view sees), which get `fallback`.
-std::size_t fill_unseen(const MeshTopology& topology, std::vector<char> known, std::vector<Eigen::Vector3f>& low,
-                        std::vector<Eigen::Vector3f>& high, const Eigen::Vector3f& fallback) {
-  const std::size_t n = known.size();
+// Vertices no view sees take the mean of their seen (or already filled)
+// neighbours, ring by ring outwards, in every one of `fields` (per-vertex
+// colors); returns how many are left (a component no view sees), which get
+// fallback[i] in field i.
+std::size_t fill_unseen(const MeshTopology& topology, std::vector<char> known,
+                        std::span<std::vector<Eigen::Vector3f>* const> fields,
+                        std::span<const Eigen::Vector3f> fallback) {
+  const std::size_t n = known.size(), nf = fields.size();
   std::vector<std::uint32_t> frontier;
   for (std::size_t v = 0; v < n; ++v)
     if (!known[v]) frontier.push_back(std::uint32_t(v));
   while (!frontier.empty()) {
     std::vector<std::uint32_t> next, filled;
-    std::vector<Eigen::Vector3f> new_low, new_high;
+    std::vector<Eigen::Vector3f> values;  // nf per filled vertex
     for (std::uint32_t v : frontier) {
-      Eigen::Vector3f l = Eigen::Vector3f::Zero(), h = Eigen::Vector3f::Zero();
+      std::vector<Eigen::Vector3f> sum(nf, Eigen::Vector3f::Zero());
       int count = 0;
       for (std::uint32_t u : topology.vertex_neighbors(v))
-        if (known[u]) l += low[u], h += high[u], ++count;
+        if (known[u]) {
+          for (std::size_t i = 0; i < nf; ++i) sum[i] += (*fields[i])[u];
+          ++count;
+        }
       if (count) {
         filled.push_back(v);
-        new_low.push_back(l / float(count));
-        new_high.push_back(h / float(count));
+        for (const Eigen::Vector3f& s : sum) values.push_back(s / float(count));
       } else {
         next.push_back(v);
       }
     }
     if (filled.empty()) break;
-    for (std::size_t i = 0; i < filled.size(); ++i) {
-      low[filled[i]] = new_low[i];
-      high[filled[i]] = new_high[i];
-      known[filled[i]] = 1;
+    for (std::size_t k = 0; k < filled.size(); ++k) {
+      for (std::size_t i = 0; i < nf; ++i) (*fields[i])[filled[k]] = values[k * nf + i];
+      known[filled[k]] = 1;
     }
     frontier.swap(next);
   }
-  for (std::uint32_t v : frontier) low[v] = fallback, high[v] = Eigen::Vector3f::Zero();
+  for (std::uint32_t v : frontier)
+    for (std::size_t i = 0; i < nf; ++i) (*fields[i])[v] = fallback[i];
   return frontier.size();
 }
 
-// The mask shrunk by r pixels: a (2r + 1)^2 minimum, separable.
+// The mask shrunk by r pixels: a (2r + 1)^2 minimum (the image border
+// does not erode).
 Image erode(const Image& mask, int r) {
   if (r <= 0) return mask;
-  Image rows(mask.width, mask.height, 1), out(mask.width, mask.height, 1);
-  parallel_for(0, std::size_t(mask.height), [&](std::size_t y) {
-    for (int x = 0; x < mask.width; ++x) {
-      float m = 1.f;
-      for (int k = std::max(0, x - r); k <= std::min(mask.width - 1, x + r); ++k) m = std::min(m, mask.at(k, int(y)));
-      rows.at(x, int(y)) = m;
-    }
-  });
-  parallel_for(0, std::size_t(mask.height), [&](std::size_t y) {
-    for (int x = 0; x < mask.width; ++x) {
-      float m = 1.f;
-      for (int k = std::max(0, int(y) - r); k <= std::min(mask.height - 1, int(y) + r); ++k) m = std::min(m, rows.at(x, k));
-      out.at(x, int(y)) = m;
-    }
-  });
+  Image out(mask.width, mask.height, 1);
+  const cv::Mat in(mask.height, mask.width, CV_32F, const_cast<float*>(mask.data.data()));
+  cv::Mat dst(out.height, out.width, CV_32F, out.data.data());
+  cv::erode(in, dst, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * r + 1, 2 * r + 1)));
   return out;
 }
 
@@ -271,11 +267,8 @@ StylizeMeshResult stylize_mesh(const TriMesh& proxy, std::span<const Camera> cam
       if (options.tensor_max_width > 0 && cam.width > options.tensor_max_width)
         s = double(options.tensor_max_width) / cam.width;
       const int w = std::max(1, int(std::lround(cam.width * s))), h = std::max(1, int(std::lround(cam.height * s)));
-      const double sx = double(w) / cam.width, sy = double(h) / cam.height;
-      factor[j] = Eigen::Vector2f(float(sx), float(sy));
-      Camera& small = small_cameras[j];
-      small.width = w, small.height = h;
-      small.fx *= sx, small.cx *= sx, small.fy *= sy, small.cy *= sy;
+      factor[j] = Eigen::Vector2f(float(double(w) / cam.width), float(double(h) / cam.height));
+      small_cameras[j] = cam.resized(w, h);
       current[j] = s < 1.0 ? resize_area(images[j], w, h) : images[j];
       if (mask_ptrs[j]) {
         small_masks[j] = s < 1.0 ? resize_area(*mask_ptrs[j], w, h) : *mask_ptrs[j];
@@ -359,8 +352,10 @@ StylizeMeshResult stylize_mesh(const TriMesh& proxy, std::span<const Camera> cam
     std::vector<char> known(nv);
     for (std::size_t v = 0; v < nv; ++v) known[v] = views.seen(v);
     std::vector<Eigen::Vector3f> plain_low = low;
-    const std::size_t left = fill_unseen(topology, known, low, styl_high, mean_low);
-    fill_unseen(topology, known, plain_low, plain_high, mean_low);
+    std::vector<Eigen::Vector3f>* fields[] = {&low, &styl_high, &plain_low, &plain_high};
+    const Eigen::Vector3f zero = Eigen::Vector3f::Zero();
+    const Eigen::Vector3f fallback[] = {mean_low, zero, mean_low, zero};
+    const std::size_t left = fill_unseen(topology, known, fields, fallback);
     result.plain.resize(nv);
     for (std::size_t v = 0; v < nv; ++v) result.plain[v] = disc_to_linear_rgb(plain_low[v] + plain_high[v]);
     if (left) run->add_event("fill.uncolored", {{"vertices", std::int64_t(left)}});
@@ -381,37 +376,12 @@ StylizeMeshResult stylize_mesh(const TriMesh& proxy, std::span<const Camera> cam
       smooth.adapt_to_anisotropy = false;
       d = mesh_line_integral_convolution(field, d, 1, smooth);
     }
-    DisplacementResult displaced = displace_along_normals(mesh, d, options.displacement);
-    limited = displaced.limited_vertices;
-    // Walls thinner than the print's minimum (the check's own measure):
-    // the displacement of their vertices and one-rings is halved, up to
-    // four times, then removed.
+    // Limited where it would self-intersect, fold or degenerate, and where a
+    // wall would get thinner than the print's minimum (narrow deep wisps,
+    // stripes converging at a crown, are fins no print holds).
     const double min_wall = PrintabilityOptions{}.min_wall_mm / report.mm_per_unit;
-    std::vector<char> reduced(nv, 0);
-    for (int round = 0; round < 5; ++round) {
-      const std::vector<char> thin = thin_faces(displaced.mesh, min_wall);
-      std::vector<char> mark(nv, 0);
-      for (std::size_t f = 0; f < thin.size(); ++f)
-        if (thin[f])
-          for (std::uint32_t v : mesh.faces[f]) mark[v] = displaced.displacements[v] != 0.f;
-      std::size_t marked = 0;
-      for (std::size_t v = 0; v < nv; ++v) marked += mark[v];
-      if (marked == 0) break;
-      std::vector<char> ring = mark;
-      for (std::size_t v = 0; v < nv; ++v)
-        if (mark[v])
-          for (std::uint32_t u : topology.vertex_neighbors(std::uint32_t(v))) ring[u] = 1;
-      for (std::size_t v = 0; v < nv; ++v)
-        if (ring[v] && displaced.displacements[v] != 0.f) {
-          d[v] = round < 4 ? 0.5f * displaced.displacements[v] : 0.f;
-          reduced[v] = 1;
-        }
-      displaced = displace_along_normals(mesh, d, options.displacement);
-    }
-    std::size_t thin_limited = 0;
-    for (std::size_t v = 0; v < nv; ++v) thin_limited += reduced[v];
-    run->set_counter("thin_limited_vertices", std::int64_t(thin_limited));
-    limited = std::max(limited, displaced.limited_vertices) + thin_limited;
+    DisplacementResult displaced = displace_along_normals(mesh, d, options.displacement, min_wall);
+    limited = displaced.limited_vertices;
     double sum_d = 0;
     for (std::size_t v = 0; v < nv; ++v)
       if (result.hair[v]) sum_d += std::abs(displaced.displacements[v]);

@@ -55,8 +55,8 @@
 //                                            their component (mid gray)
 // Counters: vertices, hair_vertices, views, masks, unseen_vertices,
 // unseen_hair_vertices, gathered_vertices (summed over iterations),
-// limited_vertices (of which thin_limited_vertices: lowered where a wall got
-// thinner than the print's 0.8 mm). Metrics: mean_abs_displacement_mm,
+// limited_vertices (displacements lowered: self-intersections, folds,
+// degenerate faces, walls thinner than the print's 0.8 mm). Metrics: mean_abs_displacement_mm,
 // max_displacement_mm, mean_beta (after the last gathering).
 #pragma once
 
