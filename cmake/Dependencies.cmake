@@ -3,7 +3,7 @@
 find_package(Threads REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(TBB REQUIRED)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs ximgproc)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 
@@ -24,6 +24,8 @@ find_package(OpenVDB REQUIRED)
 # lib3mf 1.8 (Debian) ships a pkg-config file, no CMake config.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIB3MF REQUIRED IMPORTED_TARGET lib3MF)
+# Boykov-Kolmogorov max-flow 3.0.5 (mvs/ alpha-expansion), pkg-config only too.
+pkg_check_modules(MAXFLOW REQUIRED IMPORTED_TARGET maxflow)
 
 # The `hairfab` Python module (python/): pybind11 in its FindPython mode, on
 # Debian's interpreter, whose numpy, pytest and matplotlib the tests and

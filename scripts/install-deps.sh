@@ -8,6 +8,8 @@ packages=(
   build-essential cmake pkg-config
   libeigen3-dev libtbb-dev
   libopencv-dev
+  # multi-view stereo (mvs/): the guided filter (ximgproc) and Boykov-Kolmogorov max-flow
+  libopencv-contrib-dev libmaxflow-dev
   lib3mf-dev libzip-dev zlib1g-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   # geometry and the printable pipeline (DESIGN.md dependencies)

@@ -13,7 +13,7 @@
 #include "hairfab/core/trimesh.h"
 #include "hairfab/printable/calibration.h"
 #include "hairfab/printable/contour_points.h"
-#include "hairfab/printable/poisson.h"
+#include "hairfab/geometry/poisson.h"
 #include "hairfab/printable/scalp_offset.h"
 #include "hairfab/util/fields.h"
 #include "hairfab/util/report.h"

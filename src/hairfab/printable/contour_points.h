@@ -37,16 +37,10 @@
 #include <vector>
 
 #include "hairfab/core/strands.h"
+#include "hairfab/geometry/poisson.h"  // OrientedPoints
 #include "hairfab/util/fields.h"
 
 namespace hairfab {
-
-// Points with unit normals, both #P.
-struct OrientedPoints {
-  std::vector<Vec3f> points;
-  std::vector<Vec3f> normals;
-  std::size_t size() const { return points.size(); }
-};
 
 struct ContourOptions {
   std::size_t clusters_3d = 15;  // C_0, Chen et al.: "usually in [10, 20]"

@@ -1,4 +1,4 @@
-#include "hairfab/printable/poisson.h"
+#include "hairfab/geometry/poisson.h"
 
 #include <gtest/gtest.h>
 

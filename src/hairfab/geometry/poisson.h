@@ -12,12 +12,21 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
+#include "hairfab/core/strands.h"  // Vec3f
 #include "hairfab/core/trimesh.h"
-#include "hairfab/printable/contour_points.h"
+#include "hairfab/core/units.h"
 #include "hairfab/util/fields.h"
 
 namespace hairfab {
+
+// Points with unit normals, both #P.
+struct OrientedPoints {
+  std::vector<Vec3f> points;
+  std::vector<Vec3f> normals;
+  std::size_t size() const { return points.size(); }
+};
 
 struct PoissonOptions {
   // Octree depth (resolution 2^depth over the bounding cube). PoissonRecon's

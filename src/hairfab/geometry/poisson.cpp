@@ -1,5 +1,5 @@
 // Screened Poisson reconstruction through Open3D; see poisson.h.
-#include "hairfab/printable/poisson.h"
+#include "hairfab/geometry/poisson.h"
 
 #include <open3d/geometry/PointCloud.h>
 #include <open3d/geometry/TriangleMesh.h>
