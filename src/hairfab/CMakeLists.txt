@@ -21,7 +21,7 @@ hairfab_add_layer(geometry PUBLIC_DEPS hairfab::spatial PRIVATE_DEPS CGAL::CGAL 
                   TEST_DEPS CGAL::CGAL)
 # 2D orientation fields (structure tensor; later the oriented filter bank
 # and pyramid of multi-view stereo), on OpenCV's filters.
-hairfab_add_layer(orient PUBLIC_DEPS hairfab::core PRIVATE_DEPS ${OpenCV_LIBS})
+hairfab_add_layer(orient PUBLIC_DEPS hairfab::core PRIVATE_DEPS ${OpenCV_LIBS} TEST_DEPS hairfab::io)
 target_include_directories(hairfab_orient SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 hairfab_add_layer(render PUBLIC_DEPS hairfab::strands PRIVATE_DEPS hairfab::io embree)
 hairfab_add_layer(printable PUBLIC_DEPS hairfab::geometry hairfab::strands
