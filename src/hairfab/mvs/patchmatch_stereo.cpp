@@ -52,6 +52,9 @@ void check_grey(const Image* image, const Camera& camera, const std::string& nam
   if (image == nullptr || image->empty()) throw InvalidArgument(name, "image is missing");
   if (image->channels != 1)
     throw InvalidArgument(name, "needs a 1-channel grey image, got " + std::to_string(image->channels));
+  if (image->width < 2 || image->height < 2)
+    throw InvalidArgument(name, "image must be at least 2x2, got " + std::to_string(image->width) + "x" +
+                                    std::to_string(image->height));
   if (image->width != camera.width || image->height != camera.height)
     throw InvalidArgument(name, "image is " + std::to_string(image->width) + "x" + std::to_string(image->height) +
                                     " but its camera " + std::to_string(camera.width) + "x" +
@@ -107,41 +110,42 @@ class Matcher {
  private:
   float view_cost(const Source& s, int x, int y, const Eigen::Vector3d& n, double d, float mean,
                   float sd) const {
-    // H = K_s (R - t n^T / d) K_r^-1.
-    const Eigen::Matrix3d h = (s.kr - s.kt * n.transpose() / d) * k_inv_;
+    // H = K_s (R - t n^T / d) K_r^-1, applied incrementally along the rows.
+    const Eigen::Matrix3f h = ((s.kr - s.kt * n.transpose() / d) * k_inv_).cast<float>();
     const Image& src = *s.grey;
-    const int w = ref_.width, hh = ref_.height;
+    const int w = ref_.width, hh = ref_.height, sw = src.width;
     const float max_x = static_cast<float>(src.width - 1), max_y = static_cast<float>(src.height - 1);
-    double sum_s = 0, sum_ss = 0, sum_rs = 0;
-    int count = 0;
+    const int max_u0 = src.width - 2, max_v0 = src.height - 2;  // sizes >= 2 (checked)
+    float sum_s = 0, sum_ss = 0, sum_rs = 0;
     for (int dy = -radius_; dy <= radius_; ++dy) {
       const int qy = std::clamp(y + dy, 0, hh - 1);
+      const float* ref_row = &ref_.data[static_cast<std::size_t>(qy) * w];
       for (int dx = -radius_; dx <= radius_; ++dx) {
         const int qx = std::clamp(x + dx, 0, w - 1);
-        const double hz = h(2, 0) * qx + h(2, 1) * qy + h(2, 2);
+        const float fx = static_cast<float>(qx), fy = static_cast<float>(qy);
+        const float hz = h(2, 0) * fx + h(2, 1) * fy + h(2, 2);
         if (!(hz > 0)) return kMaxCost;
-        const float u = static_cast<float>((h(0, 0) * qx + h(0, 1) * qy + h(0, 2)) / hz);
-        const float v = static_cast<float>((h(1, 0) * qx + h(1, 1) * qy + h(1, 2)) / hz);
+        const float inv = 1.f / hz;
+        const float u = (h(0, 0) * fx + h(0, 1) * fy + h(0, 2)) * inv;
+        const float v = (h(1, 0) * fx + h(1, 1) * fy + h(1, 2)) * inv;
         if (!(u >= 0 && v >= 0 && u <= max_x && v <= max_y)) return kMaxCost;
-        const int u0 = std::min(static_cast<int>(u), src.width - 2 < 0 ? 0 : src.width - 2);
-        const int v0 = std::min(static_cast<int>(v), src.height - 2 < 0 ? 0 : src.height - 2);
+        const int u0 = std::min(static_cast<int>(u), max_u0);
+        const int v0 = std::min(static_cast<int>(v), max_v0);
         const float fu = u - u0, fv = v - v0;
-        const float* row = &src.data[static_cast<std::size_t>(v0) * src.width + u0];
-        const int u1 = src.width > 1 ? 1 : 0;
-        const float* row1 = src.height > 1 ? row + src.width : row;
-        const float val = (1 - fv) * ((1 - fu) * row[0] + fu * row[u1]) + fv * ((1 - fu) * row1[0] + fu * row1[u1]);
-        const float r = ref_.data[static_cast<std::size_t>(qy) * w + qx];
+        const float* row = &src.data[static_cast<std::size_t>(v0) * sw + u0];
+        const float val = (1 - fv) * ((1 - fu) * row[0] + fu * row[1]) + fv * ((1 - fu) * row[sw] + fu * row[sw + 1]);
+        const float r = ref_row[qx];
         sum_s += val;
-        sum_ss += double(val) * val;
-        sum_rs += double(r) * val;
-        ++count;
+        sum_ss += val * val;
+        sum_rs += r * val;
       }
     }
-    const double ms = sum_s / count;
-    const double var_s = sum_ss / count - ms * ms;
-    if (!(var_s > 1e-10)) return kMaxCost;
-    const double ncc = (sum_rs / count - mean * ms) / (sd * std::sqrt(var_s));
-    return static_cast<float>(std::clamp(1.0 - ncc, 0.0, 2.0));
+    const float count = static_cast<float>((2 * radius_ + 1) * (2 * radius_ + 1));
+    const float ms = sum_s / count;
+    const float var_s = sum_ss / count - ms * ms;
+    if (!(var_s > 1e-8f)) return kMaxCost;
+    const float ncc = (sum_rs / count - mean * ms) / (sd * std::sqrt(var_s));
+    return std::clamp(1.f - ncc, 0.f, 2.f);
   }
 
   const Image& ref_;
@@ -275,7 +279,10 @@ DepthNormalMap patchmatch_stereo(const Camera& ref_camera, const Image& ref_grey
             const double dq = -depth[q] * nq.dot(matcher.ray(qx, qy));
             const double denom = nq.dot(r);
             if (!(denom < 0)) continue;
-            consider(-dq / denom, nq);
+            const double z = -dq / denom;
+            // Converged regions share one plane: do not re-score it.
+            if (nq == best_n && std::abs(z - best_z) <= 1e-6 * best_z) continue;
+            consider(z, nq);
           }
           // Random refinement: ranges halve per step and per iteration.
           PixelRng rng(options.seed, pass * n + p);

@@ -241,7 +241,7 @@ TEST(PatchMatchStereo, RefusesBadInput) {
 }
 
 TEST(PatchMatchStereo, DISABLED_Timing) {
-  const TexturedPlane plane(Eigen::Vector3d(0, 0, 4), Eigen::Vector3d(0.3, 0, -1), 0.02, 16);
+  const TexturedPlane plane(Eigen::Vector3d(0, 0, 4), Eigen::Vector3d(0.3, 0, -1), 0.04, 16);
   for (auto [w, h] : {std::pair{320, 240}, std::pair{648, 432}}) {
     const Rig rig = make_rig(plane, w, h);
     const auto t0 = std::chrono::steady_clock::now();
