@@ -75,6 +75,7 @@ TEST(AlphaExpansion, WithinFactorTwoOfBruteForceAndUsuallyOptimal) {
         ++runs;
         if (g.energy <= opt + 1e-9) ++optimal;
       }
+  std::printf("alpha-expansion reached the brute-force optimum in %d of %d problems\n", optimal, runs);
   EXPECT_GE(optimal, 0.8 * runs) << optimal << " of " << runs << " optimal";
 }
 
