@@ -1,7 +1,7 @@
 file(GLOB cli_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
 add_executable(hairfab ${cli_sources})
 target_link_libraries(hairfab PRIVATE hairfab::io hairfab::strands hairfab::geometry hairfab::printable hairfab::render
-                      hairfab::stylize
+                      hairfab::stylize hairfab::mvs
                       CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(hairfab PRIVATE HAIRFAB_VERSION="${PROJECT_VERSION}")
 hairfab_target_defaults(hairfab)

@@ -1,0 +1,146 @@
+// hairfab mvs CAPTURE -o OUT: multi-view hair capture with orientation
+// fields (Luo et al. 2012, mvs/reconstruct_hair.h). CAPTURE is a capture
+// folder (io/capture_folder.h: sparse/0, images/, masks/), what `hairfab
+// capture` writes and what COLMAP writes for real (undistorted) photos.
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+
+#include "command.h"
+#include "hairfab/io/capture_folder.h"
+#include "hairfab/io/image_io.h"
+#include "hairfab/io/mesh_io.h"
+#include "hairfab/mvs/hair_points_ply.h"
+#include "hairfab/mvs/mvs_evaluation.h"
+#include "hairfab/mvs/reconstruct_hair.h"
+#include "hairfab/util/json.h"
+#include "option_flags.h"
+
+namespace hairfab::cli {
+namespace {
+
+std::vector<int> parse_view_list(const std::string& text, std::size_t views) {
+  std::vector<int> out;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    char* end = nullptr;
+    const long v = std::strtol(item.c_str(), &end, 10);
+    if (item.empty() || *end || v < 0 || std::size_t(v) >= views)
+      throw InvalidArgument("--views", "'" + item + "' is not a view index in [0, " + std::to_string(views) + ")");
+    out.push_back(int(v));
+  }
+  return out;
+}
+
+}  // namespace
+
+Command make_mvs_command() {
+  struct Opts {
+    std::string capture, output, masks, views, depth_range, truth, report, ablate = "none", oracle;
+    MvsOptions settings;
+  };
+  auto o = std::make_shared<Opts>();
+  return {"mvs",
+          "Hair geometry with 3D orientations from calibrated photos: orientation-field stereo "
+          "(Luo et al. 2012)",
+          [o](CLI::App& app) {
+            app.add_option("capture", o->capture, "Capture folder: sparse/0 (COLMAP text or binary), images/, masks/")
+                ->required();
+            app.add_option("-o,--output", o->output,
+                           "Output folder: orientation/*.exr, depth/*.exr, points.ply, mesh.ply")
+                ->required();
+            app.add_option("--masks", o->masks, "Hair masks folder (default: CAPTURE/masks)");
+            app.add_option("--views", o->views, "Only these views (comma-separated indices; default all)");
+            app.add_option("--depth-range", o->depth_range, "NEAR,FAR camera depth of every sweep (default: the masks' visual hull)");
+            app.add_option("--truth", o->truth, "Score against this synthetic capture's truth (hairfab capture's folder)");
+            app.add_option("--oracle", o->oracle,
+                           "Use this capture's truth orientation maps instead of the filter bank (evaluation)");
+            app.add_option("--ablate", o->ablate, "none, noagg (no aggregation), norefine, onelevel")
+                ->capture_default_str();
+            app.add_option("--report", o->report, "Write stage times, counts and metrics (JSON)");
+            // --method --scale --labels; the rest by --set (depth.smoothness.lambda=0.5, groups.max_baseline_deg=30).
+            bind_option_flags(app, o->settings);
+            bind_set_flag(app, o->settings, "mvs");
+            return [o] {
+              namespace fs = std::filesystem;
+              if (o->ablate == "noagg") o->settings.depth.aggregation.enabled = false;
+              else if (o->ablate == "norefine") o->settings.depth.refinement.enabled = false;
+              else if (o->ablate == "onelevel") o->settings.orientation.levels = 1;
+              else if (o->ablate != "none")
+                throw InvalidArgument("--ablate", "must be none, noagg, norefine or onelevel, got '" + o->ablate + "'");
+              if (!o->depth_range.empty()) {
+                double near = 0, far = 0;
+                char tail = 0;
+                if (std::sscanf(o->depth_range.c_str(), "%lf,%lf%c", &near, &far, &tail) != 2)
+                  throw InvalidArgument("--depth-range", "expects NEAR,FAR, got '" + o->depth_range + "'");
+                if (!(near > 0 && far > near && std::isfinite(far)))
+                  throw InvalidArgument("--depth-range", "needs 0 < NEAR < FAR, got '" + o->depth_range + "'");
+                o->settings.near = near, o->settings.far = far;
+              }
+              io::CaptureFolderOptions co;
+              co.masks_dir = o->masks;
+              io::CaptureFolder capture = io::read_capture_folder(o->capture, co);
+              if (capture.num_masks() != capture.scene.views.size())
+                throw InvalidArgument("masks", o->capture + ": mvs needs a hair mask per view (masks/), found " +
+                                                   std::to_string(capture.num_masks()) + " of " +
+                                                   std::to_string(capture.scene.views.size()));
+              MvsInput input;
+              input.scene = capture.scene;
+              input.images = std::move(capture.images);
+              input.masks = std::move(capture.masks);
+              if (fs::exists(fs::path(o->capture) / "strands.data"))
+                input.unit = LengthUnit::kCentimeter;  // hairfab capture's strands (generator: cm)
+              if (!o->views.empty()) {
+                const auto keep = parse_view_list(o->views, input.scene.views.size());
+                MvsInput sub;
+                sub.unit = input.unit;
+                for (int v : keep) {
+                  sub.scene.views.push_back(input.scene.views[v]);
+                  sub.images.push_back(input.images[v]);
+                  sub.masks.push_back(input.masks[v]);
+                }
+                input = std::move(sub);
+              }
+              if (!o->oracle.empty())
+                input.orientations = read_mvs_truth(o->oracle, input.scene).orientations;
+              say(o->capture + ": " + std::to_string(input.scene.views.size()) + " views with masks" +
+                  (o->oracle.empty() ? "" : " (oracle orientations from " + o->oracle + ")"));
+              MvsResult result = reconstruct_hair(input, o->settings, [](const std::string& stage, std::size_t done,
+                                                                          std::size_t total) {
+                say("mvs: " + stage + " " + std::to_string(done) + "/" + std::to_string(total));
+              });
+              fs::create_directories(fs::path(o->output) / "orientation");
+              fs::create_directories(fs::path(o->output) / "depth");
+              for (std::size_t i = 0; i < result.scene.views.size(); ++i) {
+                const std::string stem = fs::path(result.scene.views[i].image_name).stem().string();
+                io::write_image(result.orientations[i], fs::path(o->output) / "orientation" / (stem + ".exr"));
+                if (!result.depths[i].empty())
+                  io::write_image(result.depths[i], fs::path(o->output) / "depth" / (stem + ".exr"));
+              }
+              write_hair_points(result.points, input.unit, fs::path(o->output) / "points.ply");
+              if (!result.mesh.positions.empty())
+                io::write_mesh(result.mesh, (fs::path(o->output) / "mesh.ply").string());
+              if (!o->truth.empty()) {
+                evaluate_mvs(result, read_mvs_truth(o->truth, input.scene));
+                const Report& r = result.report;
+                char line[512];
+                std::snprintf(line, sizeof line,
+                              "truth: depth mean %.2f median %.2f mm (coverage %.0f %%); points median %.2f mm, "
+                              "completeness 5 mm %.0f %%; direction median %.1f deg; 2D within 10 deg %.0f %%",
+                              r.metric("depth.mean_mm"), r.metric("depth.median_mm"), 100 * r.metric("depth.coverage"),
+                              r.metric("points.median_mm"), 100 * r.metric("completeness.5mm"),
+                              r.metric("direction.median_deg"), 100 * r.metric("orientation.within_10deg"));
+                say(line);
+              }
+              if (!o->report.empty()) write_json_file(to_json(result.report), o->report);
+              say("wrote " + o->output + " (" + std::to_string(result.groups.size()) + " depth maps, " +
+                  std::to_string(result.points.size()) + " points, " + std::to_string(result.mesh.num_vertices()) +
+                  " mesh vertices; " + std::to_string(result.report.total_stage_seconds()) + " s)");
+              return 0;
+            };
+          }};
+}
+
+}  // namespace hairfab::cli

@@ -1,0 +1,255 @@
+#include "hairfab/mvs/reconstruct_hair.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "hairfab/util/error.h"
+#include "hairfab/util/log.h"
+#include "hairfab/util/options.h"
+#include "hairfab/util/parallel.h"
+#include "hairfab/util/timer.h"
+
+namespace hairfab {
+namespace {
+
+Image threshold(const Image& mask, float at) {
+  Image out(mask.width, mask.height, 1, 0.f);
+  for (std::size_t i = 0; i < out.data.size(); ++i) out.data[i] = mask.data[i * mask.channels] > at ? 1.f : 0.f;
+  return out;
+}
+
+// The level sizes of orient/'s pyramid: ceil(w / 2^l).
+int level_size(int n, int level) { return (n + (1 << level) - 1) >> level; }
+
+ViewPyramid make_pyramid(const Camera& camera, const Image& mask, const std::vector<Image>& fields) {
+  ViewPyramid p;
+  for (std::size_t l = 0; l < fields.size(); ++l) {
+    const int w = fields[l].width, h = fields[l].height;
+    p.levels.push_back({camera.resized(w, h), complex_orientation(fields[l])});
+    // A coarse pixel is hair where a quarter of it is (so that the coarse
+    // data term covers the fine mask's thin borders).
+    p.masks.push_back(l == 0 ? threshold(mask, 0.5f) : threshold(resize_area(mask, w, h), 0.25f));
+  }
+  return p;
+}
+
+// Given full-size (angle, confidence, valid) maps as a pyramid: the complex
+// field averaged down, converted back.
+std::vector<Image> given_pyramid(const Image& field, int levels) {
+  std::vector<Image> out{field};
+  const Image complex = complex_orientation(field);
+  for (int l = 1; l < levels; ++l) {
+    const Image small = resize_area(complex, level_size(field.width, l), level_size(field.height, l));
+    Image f(small.width, small.height, 3, 0.f);
+    for (std::size_t i = 0; i < std::size_t(small.width) * small.height; ++i) {
+      const float a = small.data[i * 3], b = small.data[i * 3 + 1], v = small.data[i * 3 + 2];
+      if (v < 0.5f) continue;
+      double angle = 0.5 * std::atan2(double(b), double(a));
+      if (angle < 0) angle += 3.14159265358979323846;
+      f.data[i * 3] = float(angle);
+      f.data[i * 3 + 1] = std::min(1.f, std::hypot(a, b) / v);
+      f.data[i * 3 + 2] = 1.f;
+    }
+    out.push_back(f);
+  }
+  return out;
+}
+
+Image grey_of(const Image& image) { return orientation_luminance(image); }
+
+void check_input(const MvsInput& in, const MvsOptions& options) {
+  const std::size_t n = in.scene.views.size();
+  if (n < 2) throw InvalidArgument("capture", "multi-view stereo needs at least 2 views, got " + std::to_string(n));
+  if (in.masks.size() != n)
+    throw InvalidArgument("masks", "need one hair mask per view: " + std::to_string(in.masks.size()) + " masks for " +
+                                       std::to_string(n) + " views");
+  const bool given = !in.orientations.empty();
+  if (given && in.orientations.size() != n)
+    throw InvalidArgument("orientations", std::to_string(in.orientations.size()) + " orientation maps for " +
+                                              std::to_string(n) + " views");
+  if (!given && in.images.size() != n)
+    throw InvalidArgument("images", std::to_string(in.images.size()) + " images for " + std::to_string(n) + " views");
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto& v = in.scene.views[i];
+    const std::string name = v.image_name.empty() ? "view " + std::to_string(i) : v.image_name;
+    v.camera.validate();
+    if (v.camera.is_distorted())
+      throw InvalidArgument("camera", name + ": distorted camera (" + std::string(camera_model_name(v.camera.model)) +
+                                          "): undistort the capture first (colmap image_undistorter)");
+    auto same = [&](const Image& im, const char* what) {
+      if (im.width != v.camera.width || im.height != v.camera.height)
+        throw InvalidArgument(what, name + " is " + std::to_string(im.width) + "x" + std::to_string(im.height) +
+                                        ", its camera " + std::to_string(v.camera.width) + "x" +
+                                        std::to_string(v.camera.height));
+    };
+    same(in.masks[i], "mask");
+    if (given) same(in.orientations[i], "orientation");
+    else same(in.images[i], "image");
+    const double pixels = double(v.camera.width) * v.camera.height * options.scale * options.scale;
+    if (pixels > double(options.max_pixels))
+      throw InvalidArgument("image", name + " is " + std::to_string(v.camera.width) + "x" +
+                                         std::to_string(v.camera.height) + ": above the memory cap of " +
+                                         std::to_string(options.max_pixels) + " pixels; pass --scale");
+  }
+  if ((options.near > 0 || options.far > 0) && !(options.near > 0 && options.far > options.near))
+    throw InvalidArgument("depth range", "needs 0 < NEAR < FAR, got " + std::to_string(options.near) + "," +
+                                             std::to_string(options.far));
+}
+
+}  // namespace
+
+void MvsOptions::validate() const {
+  validate_fields(*this, "mvs");
+  groups.validate();
+  orientation.validate();
+  patchmatch.validate();
+  poisson.validate("mvs.poisson");
+}
+
+MvsResult reconstruct_hair(const MvsInput& in, const MvsOptions& options, const MvsProgress& progress) {
+  options.validate();
+  check_input(in, options);
+  const std::size_t n = in.scene.views.size();
+  MvsResult result;
+  Report& report = result.report;
+  report.set_counter("views", std::int64_t(n));
+
+  // Working size.
+  result.scene = in.scene;
+  std::vector<Image> masks(n), greys(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Camera& c = in.scene.views[i].camera;
+    const int w = std::max(8, int(std::lround(c.width * options.scale)));
+    const int h = std::max(8, int(std::lround(c.height * options.scale)));
+    result.scene.views[i].camera = c.resized(w, h);
+    masks[i] = threshold(w == c.width && h == c.height ? in.masks[i] : resize_area(in.masks[i], w, h), 0.5f);
+    if (in.orientations.empty() || options.method == MvsMethod::kNcc) {
+      const Image& im = in.images.at(i);
+      greys[i] = grey_of(w == c.width ? im : resize_area(im, w, h));
+    }
+  }
+
+  // 1. Orientation pyramids.
+  Timer timer;
+  const int levels = options.orientation.levels;
+  std::vector<ViewPyramid> pyramids(n);
+  result.orientations.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Camera& c = result.scene.views[i].camera;
+    std::vector<Image> fields;
+    if (!in.orientations.empty()) {
+      const Image& o = in.orientations[i];
+      fields = given_pyramid(o.width == c.width ? o : resize_area(o, c.width, c.height), levels);
+    } else {
+      fields = orientation_pyramid(greys[i], &masks[i], options.orientation);
+    }
+    // Outside the (working) mask nothing is valid.
+    for (std::size_t k = 0; k < fields[0].data.size() / 3; ++k)
+      if (masks[i].data[k] < 0.5f) fields[0].data[k * 3 + 1] = fields[0].data[k * 3 + 2] = 0.f;
+    result.orientations[i] = fields[0];
+    pyramids[i] = make_pyramid(c, masks[i], fields);
+    if (progress) progress("orientation", i + 1, n);
+  }
+  report.add_stage("orientation", timer.seconds());
+
+  // 2. Visual hull and 3. groups.
+  timer = Timer();
+  const VisualHull hull = carve_visual_hull(result.scene, masks, options.hull);
+  report.add_stage("hull", timer.seconds());
+  report.set_counter("hull_voxels", std::int64_t(hull.centres.size()));
+  timer = Timer();
+  const std::vector<ViewGroup> groups = group_views(result.scene, hull.centre(), options.groups);
+  report.add_stage("groups", timer.seconds());
+
+  // 4. Partial depth maps.
+  result.depths.assign(n, Image());
+  result.costs.assign(n, Image());
+  std::size_t usable = 0;
+  for (const auto& g : groups) usable += g.usable;
+  std::size_t done = 0;
+  for (const auto& g : groups) {
+    const auto& name = result.scene.views[g.reference].image_name;
+    if (!g.usable) {
+      const char* reason = g.neighbours.empty() ? "no_neighbours" : "narrow_span";
+      report.add_event("group.skipped", {{"reference", std::int64_t(g.reference)}, {"reason", std::string(reason)}});
+      log_warning("mvs: view ", name, " skipped as a reference: ",
+                  g.neighbours.empty() ? "no neighbour within the baseline range"
+                                       : "its neighbours' epipolar directions span too little");
+      continue;
+    }
+    MvsGroupResult gr;
+    gr.group = g;
+    std::size_t hair = 0;
+    for (float m : masks[g.reference].data) hair += m > 0.5f;
+    gr.pixels = hair;
+    if (hair == 0) {
+      report.add_event("group.skipped", {{"reference", std::int64_t(g.reference)}, {"reason", std::string("empty_mask")}});
+      log_warning("mvs: view ", name, " skipped as a reference: its mask is empty");
+      continue;
+    }
+    if (options.near > 0) gr.near = options.near, gr.far = options.far;
+    else std::tie(gr.near, gr.far) = hull_depth_range(hull, result.scene.views[g.reference].camera, masks[g.reference], options.hull);
+    if (!(gr.near > 0 && gr.far > gr.near)) {
+      report.add_event("group.skipped", {{"reference", std::int64_t(g.reference)}, {"reason", std::string("empty_mask")}});
+      continue;
+    }
+    timer = Timer();
+    if (options.method == MvsMethod::kLuo) {
+      std::vector<const ViewPyramid*> nb;
+      for (int v : g.neighbours) nb.push_back(&pyramids[v]);
+      PartialDepth d = partial_depth(pyramids[g.reference], nb, gr.near, gr.far, options.depth);
+      result.depths[g.reference] = std::move(d.depth);
+      result.costs[g.reference] = std::move(d.cost);
+      report.add_stage("depth.sweep", d.sweep_seconds);
+      report.add_stage("depth.expansion", d.expansion_seconds);
+      report.add_stage("depth.refine", d.refine_seconds);
+    } else {
+      std::vector<Camera> cams;
+      std::vector<const Image*> src;
+      for (int v : g.neighbours) cams.push_back(result.scene.views[v].camera), src.push_back(&greys[v]);
+      DepthNormalMap d = patchmatch_stereo(result.scene.views[g.reference].camera, greys[g.reference],
+                                           masks[g.reference], cams, src, gr.near, gr.far, options.patchmatch);
+      result.depths[g.reference] = std::move(d.depth);
+      result.costs[g.reference] = std::move(d.cost);
+      report.add_stage("depth.patchmatch", timer.seconds());
+    }
+    gr.seconds = timer.seconds();
+    report.add_event("group.depth", {{"reference", std::int64_t(g.reference)},
+                                     {"near", gr.near},
+                                     {"far", gr.far},
+                                     {"pixels", std::int64_t(gr.pixels)},
+                                     {"seconds", gr.seconds}});
+    result.groups.push_back(gr);
+    if (progress) progress("depth", ++done, usable);
+  }
+  report.set_counter("references", std::int64_t(result.groups.size()));
+  report.set_counter("skipped_groups", std::int64_t(groups.size() - result.groups.size()));
+  if (result.groups.empty())
+    throw InvalidData("no view group is usable: every reference lacks neighbours at " +
+                      std::to_string(options.groups.min_baseline_deg) + "-" +
+                      std::to_string(options.groups.max_baseline_deg) +
+                      " deg whose epipolar directions span enough (see --set groups.*)");
+
+  // 5. Fusion and the mesh.
+  timer = Timer();
+  std::vector<FusionView> fv(n);
+  for (std::size_t i = 0; i < n; ++i)
+    fv[i] = {result.scene.views[i].camera, pyramids[i].levels[0].field, result.depths[i], result.costs[i]};
+  result.points = fuse_depth_maps(fv, options.fusion, &result.fusion);
+  report.add_stage("fusion", timer.seconds());
+  report.set_counter("points", std::int64_t(result.points.size()));
+  report.set_counter("points.conflicting", std::int64_t(result.fusion.conflicting));
+  report.set_counter("points.ambiguous", std::int64_t(result.fusion.ambiguous));
+  report.set_counter("points.unverified", std::int64_t(result.fusion.unverified));
+  if (options.mesh && result.points.size() >= 10) {
+    timer = Timer();
+    OrientedPoints op;
+    for (const auto& p : result.points) op.points.push_back(p.position), op.normals.push_back(p.normal);
+    result.mesh = screened_poisson(op, in.unit, options.poisson);
+    report.add_stage("mesh", timer.seconds());
+  }
+  return result;
+}
+
+}  // namespace hairfab
