@@ -155,6 +155,10 @@ MvsResult reconstruct_hair(const MvsInput& in, const MvsOptions& options, const 
 
   // 2. Visual hull and 3. groups.
   timer = Timer();
+  if (std::all_of(masks.begin(), masks.end(), [](const Image& m) {
+        return std::none_of(m.data.begin(), m.data.end(), [](float v) { return v > 0.5f; });
+      }))
+    throw InvalidData("every hair mask is empty: nothing to reconstruct");
   const VisualHull hull = carve_visual_hull(result.scene, masks, options.hull);
   report.add_stage("hull", timer.seconds());
   report.set_counter("hull_voxels", std::int64_t(hull.centres.size()));
@@ -167,7 +171,7 @@ MvsResult reconstruct_hair(const MvsInput& in, const MvsOptions& options, const 
   result.costs.assign(n, Image());
   std::size_t usable = 0;
   for (const auto& g : groups) usable += g.usable;
-  std::size_t done = 0;
+  std::size_t done = 0, flat_references = 0;
   for (const auto& g : groups) {
     const auto& name = result.scene.views[g.reference].image_name;
     if (!g.usable) {
@@ -186,6 +190,16 @@ MvsResult reconstruct_hair(const MvsInput& in, const MvsOptions& options, const 
     if (hair == 0) {
       report.add_event("group.skipped", {{"reference", std::int64_t(g.reference)}, {"reason", std::string("empty_mask")}});
       log_warning("mvs: view ", name, " skipped as a reference: its mask is empty");
+      continue;
+    }
+    // A flat photo (no texture in the hair) has no orientation to match.
+    std::size_t confident = 0;
+    const Image& field = result.orientations[g.reference];
+    for (std::size_t k = 0; k < field.data.size() / 3; ++k) confident += field.data[k * 3 + 2] > 0.5f && field.data[k * 3 + 1] > 0.1f;
+    if (confident < std::max<std::size_t>(10, hair / 100)) {
+      ++flat_references;
+      report.add_event("group.skipped", {{"reference", std::int64_t(g.reference)}, {"reason", std::string("flat")}});
+      log_warning("mvs: view ", name, " skipped as a reference: its hair has no orientation confidence (a flat image?)");
       continue;
     }
     if (options.near > 0) gr.near = options.near, gr.far = options.far;
@@ -225,11 +239,15 @@ MvsResult reconstruct_hair(const MvsInput& in, const MvsOptions& options, const 
   }
   report.set_counter("references", std::int64_t(result.groups.size()));
   report.set_counter("skipped_groups", std::int64_t(groups.size() - result.groups.size()));
-  if (result.groups.empty())
+  if (result.groups.empty()) {
+    if (flat_references > 0)
+      throw InvalidData("no usable reference view: the photos' hair has no orientation confidence (flat or "
+                        "textureless images)");
     throw InvalidData("no view group is usable: every reference lacks neighbours at " +
                       std::to_string(options.groups.min_baseline_deg) + "-" +
                       std::to_string(options.groups.max_baseline_deg) +
                       " deg whose epipolar directions span enough (see --set groups.*)");
+  }
 
   // 5. Fusion and the mesh.
   timer = Timer();

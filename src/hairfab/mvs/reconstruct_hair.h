@@ -16,7 +16,7 @@
 //
 // Report: stages orientation, hull, groups, depth (per reference), fusion,
 // mesh; counters views, references, skipped_groups, points; events
-//   group.skipped   (reference, reason: no_neighbours | narrow_span | empty_mask)
+//   group.skipped   (reference, reason: no_neighbours | narrow_span | empty_mask | flat)
 //   group.depth     (reference, near, far, pixels, seconds) per depth map
 #pragma once
 
