@@ -5,6 +5,7 @@
 #include <opencv2/core.hpp>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -20,16 +21,20 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-// exp(x) for x <= 0 to ~2e-7 relative, branch-free so that the spectrum
-// loops vectorise (two exponentials per frequency per orientation: libm's
-// expf would cost as much as the inverse DFTs). Below -87 it returns ~0.
+// exp(x) for -4e6 < x <= 0 to ~3e-7 relative (0 below -87), branch-free so
+// that the spectrum loops vectorise (two exponentials per frequency per
+// orientation: libm's expf would cost as much as the inverse DFTs; even a
+// std::max keeps GCC from vectorising with SSE2, hence the integer mask).
 inline float fast_exp_neg(float x) {
-  x = std::max(x, -87.f);
-  const float t = x * 1.44269504088896341f;  // log2(e)
-  int i = static_cast<int>(t);               // truncates towards 0
-  i -= t < static_cast<float>(i) ? 1 : 0;    // floor
-  const float f = t - static_cast<float>(i);  // [0, 1)
-  // 2^f on [0, 1): degree-6 minimax-like Taylor of exp(f ln 2).
+  const float t = x * 1.44269504088896341f;  // log2(e): exp(x) = 2^t
+  // Round to nearest by the 1.5 * 2^23 trick (no branch, no SSE4 floor):
+  // t = n + f with f in [-0.5, 0.5], n in the low bits of `shifted`.
+  constexpr float kMagic = 12582912.f;
+  const float shifted = t + kMagic;
+  const float n = shifted - kMagic;
+  const float f = t - n;
+  const std::int32_t ni = std::bit_cast<std::int32_t>(shifted) - std::bit_cast<std::int32_t>(kMagic);
+  // 2^f = exp(f ln 2) on [-0.5, 0.5], Taylor to degree 6 (error < 3e-7).
   float p = 1.5403530e-4f;
   p = p * f + 1.3333558e-3f;
   p = p * f + 9.6181291e-3f;
@@ -37,10 +42,8 @@ inline float fast_exp_neg(float x) {
   p = p * f + 2.4022651e-1f;
   p = p * f + 6.9314718e-1f;
   p = p * f + 1.f;
-  std::int32_t bits = (i + 127) << 23;
-  float scale;
-  std::memcpy(&scale, &bits, sizeof scale);
-  return p * scale;
+  const std::int32_t e = ni + 127;  // the biased exponent; <= 0: underflow
+  return p * std::bit_cast<float>((e & ~(e >> 31)) << 23);
 }
 
 // Constants of the closed-form spectrum of one K_theta.
@@ -82,20 +85,23 @@ double peak_frequency(const OrientationFieldOptions& o) {
 
 // out = spec * K^ for a real DFT spectrum in OpenCV's CCS packing (rows M
 // and columns N both even): K^ is real, so every stored real or imaginary
-// part is scaled by the kernel at its frequency.
-void multiply_ccs(const cv::Mat& spec, cv::Mat& out, const Kernel& kernel) {
-  const int rows = spec.rows, cols = spec.cols;
+// part is scaled by the kernel at its frequency. `row` is scratch of N / 2
+// floats (the kernel along one row first, a loop the compiler vectorises).
+void multiply_ccs(const cv::Mat& spec, cv::Mat& out, const Kernel& kernel, std::vector<float>& row) {
+  const int rows = spec.rows, cols = spec.cols, half = cols / 2;
   const float inv_rows = 1.f / float(rows), inv_cols = 1.f / float(cols);
+  row.resize(half);
   for (int i = 0; i < rows; ++i) {
     const float* s = spec.ptr<float>(i);
     float* o = out.ptr<float>(i);
     // Columns 1..N-2: Y(i, j) for j = 1..N/2-1 as (re, im) pairs, i the full
     // signed row frequency.
     const float fy = float(i <= rows / 2 ? i : i - rows) * inv_rows;
-    for (int j = 1; j < cols / 2; ++j) {
-      const float k = kernel(float(j) * inv_cols, fy);
-      o[2 * j - 1] = s[2 * j - 1] * k;
-      o[2 * j] = s[2 * j] * k;
+    float* k = row.data();
+    for (int j = 1; j < half; ++j) k[j] = kernel(float(j) * inv_cols, fy);
+    for (int j = 1; j < half; ++j) {
+      o[2 * j - 1] = s[2 * j - 1] * k[j];
+      o[2 * j] = s[2 * j] * k[j];
     }
     // Columns 0 and N-1 (frequencies 0 and 1/2 across): Y(0), then
     // (re, im) of Y(1), Y(2), ... down the rows, the last row Y(M/2).
@@ -204,39 +210,63 @@ Image field_of_grey(const Image& grey, const Image* mask, const OrientationField
   std::vector<Partial> partial;
   partial.reserve(parts);
   for (int t = 0; t < parts; ++t) partial.emplace_back(pixels);
+  // Responses are made `batch` orientations at a time and then folded into
+  // the per-pixel state in one pass: the state (11 floats a pixel) is far
+  // larger than the caches, so touching it once per orientation would make
+  // the bank memory-bound.
+  constexpr int batch = 8;
   parallel_for(0, std::size_t(parts), [&](std::size_t t) {
     Partial& s = partial[t];
     const int k0 = int(std::int64_t(n) * int(t) / parts), k1 = int(std::int64_t(n) * (int(t) + 1) / parts);
-    cv::Mat product(rows, cols, CV_32F), response;
-    std::vector<float> prev(pixels, 0.f);
-    int kprev = -1;
-    // One bin either side of the share, for the parabola's neighbours.
-    for (int step = k0 - 1; step <= k1; ++step) {
-      const int k = (step % n + n) % n;
-      const double theta = k * kPi / n;
-      multiply_ccs(spectrum, product, make_kernel(o, theta));
-      cv::dft(product, response, cv::DFT_INVERSE | cv::DFT_REAL_OUTPUT | cv::DFT_SCALE);
-      const bool inside = step >= k0 && step < k1;
-      const float c2 = float(std::cos(2 * theta)), s2 = float(std::sin(2 * theta));
-      for (int y = 0; y < h; ++y) {
-        const float* row = response.ptr<float>(y + reach) + reach;
-        const std::size_t base = std::size_t(y) * w;
-        for (int x = 0; x < w; ++x) {
-          const std::size_t p = base + x;
-          const float r = std::abs(row[x]);
-          if (s.index[p] == kprev) s.right[p] = r;
-          if (inside) {
-            if (r > s.best[p]) s.best[p] = r, s.index[p] = k, s.left[p] = prev[p];
-            s.m0[p] += r, s.mc[p] += r * c2, s.ms[p] += r * s2;
-            const float r2 = r * r;
-            s.q0[p] += r2, s.qc[p] += r2 * c2, s.qs[p] += r2 * s2;
-          }
-          prev[p] = r;
-        }
+    cv::Mat product(rows, cols, CV_32F);
+    std::vector<float> scratch;
+    // The padded responses of the step before the batch (for `left`) and
+    // of the batch.
+    std::vector<cv::Mat> full(batch + 1);
+    full[0] = cv::Mat::zeros(rows, cols, CV_32F);
+    // Steps k0-1 .. k1: one bin either side of the share, for the parabola's
+    // neighbours (bin -1 is N-1: the bank is cyclic).
+    for (int first = k0 - 1; first <= k1; first += batch) {
+      const int count = std::min(batch, k1 + 1 - first);
+      for (int j = 0; j < count; ++j) {
+        const int k = ((first + j) % n + n) % n;
+        multiply_ccs(spectrum, product, make_kernel(o, k * kPi / n), scratch);
+        cv::dft(product, full[j + 1], cv::DFT_INVERSE | cv::DFT_REAL_OUTPUT | cv::DFT_SCALE);
       }
-      kprev = inside ? k : -1;
-      // The step after the last inside one fills `right` only.
-      if (step == k1 - 1) kprev = k;
+      parallel_for(0, std::size_t(h), [&](std::size_t y) {
+        const std::size_t base = y * w;
+        float* best = &s.best[base];
+        float* left = &s.left[base];
+        float* right = &s.right[base];
+        int* index = &s.index[base];
+        float *m0 = &s.m0[base], *mc = &s.mc[base], *ms = &s.ms[base];
+        float *q0 = &s.q0[base], *qc = &s.qc[base], *qs = &s.qs[base];
+        for (int j = 0; j < count; ++j) {
+          const int step = first + j, k = ((step % n) + n) % n;
+          const float* now = full[j + 1].ptr<float>(int(y) + reach) + reach;
+          const float* before = full[j].ptr<float>(int(y) + reach) + reach;
+          // The bin after the maximum gives its right neighbour.
+          if (step - 1 >= k0 && step - 1 < k1) {
+            const int kprev = (k + n - 1) % n;
+            for (int x = 0; x < w; ++x) right[x] = index[x] == kprev ? std::abs(now[x]) : right[x];
+          }
+          if (step < k0 || step >= k1) continue;
+          const double theta = k * kPi / n;
+          const float c2 = float(std::cos(2 * theta)), s2 = float(std::sin(2 * theta));
+          // Branch-free selects: the loop vectorises.
+          for (int x = 0; x < w; ++x) {
+            const float r = std::abs(now[x]), l = std::abs(before[x]);
+            const bool up = r > best[x];
+            best[x] = up ? r : best[x];
+            index[x] = up ? k : index[x];
+            left[x] = up ? l : left[x];
+            const float r2 = r * r;
+            m0[x] += r, mc[x] += r * c2, ms[x] += r * s2;
+            q0[x] += r2, qc[x] += r2 * c2, qs[x] += r2 * s2;
+          }
+        }
+      }, 8);
+      std::swap(full[0], full[count]);
     }
   }, 1);
 
