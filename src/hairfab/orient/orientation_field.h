@@ -62,16 +62,18 @@ namespace hairfab {
 struct OrientationFieldOptions {
   int orientations = 180;
   int levels = 3;
-  // Across the strand: the narrow Gaussian of the DoG. Hair a few pixels
-  // wide at 648x432..1296x864: a DoG of sigmas 1 and 2 px responds most to
-  // a period of 6.5 px (bright strands ~3 px wide with dark gaps), and the
-  // pyramid's coarser levels cover strands 2 and 4 times wider.
-  double sigma_across_px = 1.0;
-  // Along the strand: 4 px (aspect 4) gives a half-width of the angular
-  // response of ~18 degrees at the peak frequency: selective enough for the
-  // parabola to place the maximum to a fraction of a degree, short enough
-  // for curly hair (a strand bent by a few degrees over ~12 px).
-  double sigma_along_px = 4.0;
+  // Across the strand: the narrow Gaussian of the DoG. Hair at
+  // 648x432..1296x864 is strands and wisps 1-3 px wide: a DoG of sigmas 0.7
+  // and 1.4 px responds most to a period of 4.6 px, and the pyramid's
+  // coarser levels cover structures 2 and 4 times wider. (On a synthetic
+  // tpose32 capture at 648x432, 0.7 / 8 px beat 1 / 4 px: 17.9 against
+  // 21.7 degrees median error.)
+  double sigma_across_px = 0.7;
+  // Along the strand: 8 px (aspect ~11) gives an angular half-width (at half
+  // maximum) of the response of ~6 degrees at the peak frequency (selective enough for the
+  // parabola to place the maximum to a fraction of a degree) and averages
+  // the per-pixel noise of fine hair over ~2 x 16 px of strand.
+  double sigma_along_px = 8.0;
   double dog_ratio = 2.0;
   double min_response = 1e-3;
 
@@ -86,11 +88,11 @@ struct OrientationFieldOptions {
     v("sigma_across_px", s.sigma_across_px,
       {.min = 0, .max = 20, .min_exclusive = true, .unit = "px",
        .help = "Sigma of the DoG's narrow Gaussian across the strand",
-       .ref = "ours: hair a few px wide at 648x432..1296x864 (peak period 6.5 px)"});
+       .ref = "ours: strands 1-3 px wide at 648x432..1296x864 (peak period 4.6 px)"});
     v("sigma_along_px", s.sigma_along_px,
       {.min = 0, .max = 50, .min_exclusive = true, .unit = "px",
        .help = "Sigma of the Gaussian along the strand",
-       .ref = "ours: aspect 4, angular half-width ~18 deg"});
+       .ref = "ours: angular half-width ~6 deg; best of those tried on a synthetic capture"});
     v("dog_ratio", s.dog_ratio,
       {.min = 1, .max = 10, .min_exclusive = true,
        .help = "Wide over narrow sigma of the DoG across the strand",
