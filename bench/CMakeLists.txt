@@ -2,6 +2,8 @@
 set(point_index_bench_layers hairfab::strands)
 set(self_intersection_bench_layers hairfab::geometry hairfab::strands)
 set(stylize_bench_layers hairfab::stylize)
+# The orientation filter bank (Luo et al. 2012 sec. 2) needs only its layer.
+set(orient_bench_layers hairfab::orient)
 
 file(GLOB bench_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp")
 foreach(src ${bench_sources})

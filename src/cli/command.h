@@ -57,6 +57,7 @@ Command make_demo_command();
 Command make_capture_command();
 Command make_stylize_command();
 Command make_stylize_image_command();
+Command make_orient_command();
 
 // Shared flag helpers ------------------------------------------------------
 
