@@ -94,6 +94,30 @@ check look_flags 0 'wrote' -- "$HF" capture "$T/g.data" -o "$T/look" --rig ring8
 check look_noisy_truth 1 '' -- cmp -s "$T/look/strands.data" "$T/mel/strands.data"
 check bad_lobes_chiang 2 'marschner' -- "$HF" capture "$T/g.data" -o "$T/x" --model chiang --lobes 8,4,16
 
+# The studio (issue 12): a fixed light and a textured backdrop change the
+# photographs only; the ground truth and cameras stay those of the plain flash capture.
+check studio_help 0 'light.*flash.*fixed' -- "$HF" capture --help
+check studio_help_backdrop 0 'backdrop.*plain.*textured' -- "$HF" capture --help
+check studio_plain 0 'wrote' -- "$HF" capture "$T/g.data" --head "$T/head.obj" -o "$T/sp" --rig ring8 --res 48x32 --spp 1
+check studio_textured 0 'wrote' -- "$HF" capture "$T/g.data" --head "$T/head.obj" -o "$T/st" --rig ring8 --res 48x32 --spp 1 \
+  --light fixed --backdrop textured
+check studio_textured_again 0 'wrote' -- "$HF" capture "$T/g.data" --head "$T/head.obj" -o "$T/st2" --rig ring8 --res 48x32 --spp 1 \
+  --light fixed --backdrop textured
+for f in masks/view_003.png depth/view_003.exr normals/view_003.exr orientation/view_003.exr sparse/0/images.txt; do
+  check "studio_same_truth_${f%%/*}" 0 '' -- cmp "$T/sp/$f" "$T/st/$f"
+done
+check studio_other_image 1 '' -- cmp -s "$T/sp/images/view_003.png" "$T/st/images/view_003.png"
+check studio_deterministic 0 '' -- cmp "$T/st/images/view_003.png" "$T/st2/images/view_003.png"
+check studio_set_light 0 'wrote' -- "$HF" capture "$T/g.data" -o "$T/sl" --rig ring8 --res 32x24 --spp 1 --light fixed \
+  --set capture.fixed_light.elevation_deg=-20 --set capture.fixed_light.angular_radius_deg=5
+check bad_light 2 '--light.*flash.*fixed' -- "$HF" capture "$T/g.data" -o "$T/x" --light lamp
+check bad_backdrop 2 '--backdrop.*plain.*textured' -- "$HF" capture "$T/g.data" -o "$T/x" --backdrop wood
+check studio_path 2 'integrator' -- "$HF" capture "$T/g.data" -o "$T/x" --backdrop textured --integrator path
+check backdrop_inside 2 'backdrop_radius' -- "$HF" capture "$T/g.data" -o "$T/x" --res 32x24 --backdrop textured \
+  --set capture.backdrop_radius=1.5
+check bad_light_size 2 'angular_radius_deg' -- "$HF" capture "$T/g.data" -o "$T/x" --light fixed \
+  --set capture.fixed_light.angular_radius_deg=0
+
 # Bad input: usage errors exit 2 and name the flag; unreadable input exits 1.
 check bad_rig 2 'rig.*ring8, tpose32 or dome40' -- "$HF" capture "$T/g.data" -o "$T/x" --rig ring9
 check bad_res 2 '--res' -- "$HF" capture "$T/g.data" -o "$T/x" --res 64by48

@@ -16,6 +16,10 @@ if(HAIRFAB_BUILD_TESTS)
   add_test(NAME stylize_cli COMMAND bash ${PROJECT_SOURCE_DIR}/tests/stylize_cli_test.sh
            $<TARGET_FILE:hairfab> ${HAIRFAB_SHARED_DATA})
   set_tests_properties(stylize_cli PROPERTIES TIMEOUT 600)
+  # A textured tpose32 capture calibrated by COLMAP's SfM (skips without colmap).
+  add_test(NAME colmap_sfm COMMAND bash ${PROJECT_SOURCE_DIR}/tests/colmap_sfm_test.sh
+           $<TARGET_FILE:hairfab> ${HAIRFAB_SHARED_DATA})
+  set_tests_properties(colmap_sfm PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
   # The README's CLI tour, line by line, as a new user runs it.
   add_test(NAME readme_tour COMMAND bash ${PROJECT_SOURCE_DIR}/tests/readme_tour_test.sh
            $<TARGET_FILE:hairfab> ${PROJECT_SOURCE_DIR}/README.md ${HAIRFAB_SHARED_DATA})

@@ -3,7 +3,10 @@
 // render/synthetic_capture.h) written as a folder that COLMAP and hairfab's
 // multi-view pipelines read:
 //
-//   DIR/images/view_XXX.png       flash-lit photograph (dual scattering), sRGB 8 bit
+//   DIR/images/view_XXX.png       photograph (dual scattering), sRGB 8 bit: flash-lit,
+//                                 or under one fixed area light (--light fixed); against
+//                                 blue, or a textured backdrop and head that SfM can
+//                                 match (--backdrop textured; render/capture_studio.h)
 //   DIR/masks/view_XXX.png        hair mask (pixel-centre ray hits a fibre first), 0/255
 //   DIR/depth/view_XXX.exr        camera-space z of the hair surface, strands' unit, 0 = none
 //   DIR/normals/view_XXX.exr      world-space unit normal of the hair surface, 0 = none
@@ -76,7 +79,8 @@ Command make_capture_command() {
             // rig.width and rig.height in one flag.
             app.add_option("--res", o->res, "Resolution WIDTHxHEIGHT")->capture_default_str();
             // --fov, --spp, --model, --integrator, --bounces, --exposure,
-            // --flash-elevation, --seed, --curve, --radius, --no-images.
+            // --flash-elevation, --seed, --curve, --radius, --no-images,
+            // --light, --backdrop.
             bind_option_flags(app, o->settings);
             bind_set_flag(app, o->settings, "capture");
             // rig.position_jitter_deg and rig.rotation_jitter_deg in one flag.

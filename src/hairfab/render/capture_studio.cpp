@@ -112,7 +112,7 @@ Rgb StudioTexture::backdrop_radiance(const Eigen::Vector3f& p) const {
 }
 
 Rgb StudioTexture::head_albedo(const Eigen::Vector3f& p, const Rgb& base) const {
-  const Rgb f = texture_color(p - centre, head_cell, 4, seed * 2u + 2u, 0.35f, 1.45f);
+  const Rgb f = texture_color(p - centre, head_cell, 4, seed * 2u + 2u, 0.2f, 1.8f);
   return base.cwiseProduct(f).cwiseMax(0.f).cwiseMin(1.f);
 }
 

@@ -97,7 +97,7 @@ struct StudioTexture {
                                               const Eigen::Vector3f& direction) const;
   // Emitted radiance of the backdrop point p, in [0.04, 0.85] per channel.
   Rgb backdrop_radiance(const Eigen::Vector3f& p) const;
-  // base albedo times a texture factor in [0.35, 1.45] per channel, clamped to [0, 1].
+  // base albedo times a texture factor in [0.2, 1.8] per channel, clamped to [0, 1].
   Rgb head_albedo(const Eigen::Vector3f& p, const Rgb& base) const;
 };
 

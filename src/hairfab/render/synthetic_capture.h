@@ -132,7 +132,7 @@ struct SyntheticCaptureOptions {
   // sphere of backdrop_radius scene radii (every camera must be inside it)
   // and a textured head, seeded by render.seed.
   CaptureBackdrop backdrop = CaptureBackdrop::kPlain;
-  float backdrop_radius = 12.f;
+  float backdrop_radius = 6.f;
 
   template <class Self, class V>
   static void fields(Self& s, V& v) {
