@@ -58,6 +58,50 @@ std::vector<Image> given_pyramid(const Image& field, int levels) {
 
 Image grey_of(const Image& image) { return orientation_luminance(image); }
 
+Image crop(const Image& image, int x0, int y0, int w, int h) {
+  Image out(w, h, image.channels, 0.f);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      for (int c = 0; c < image.channels; ++c) out.at(x, y, c) = image.at(x0 + x, y0 + y, c);
+  return out;
+}
+
+// The reference's pyramid cut to its mask's bounding box (plus a margin for
+// the aggregation windows), aligned to the coarsest level so that every
+// level is cut at whole pixels: the cost volumes (labels x pixels) then hold
+// the hair's box, not the whole photo (a quarter of it or less).
+// (x0, y0) is the box's corner at level 0.
+ViewPyramid crop_to_mask(const ViewPyramid& p, int margin, int& x0, int& y0) {
+  const Image& m = p.masks[0];
+  int lo_x = m.width, lo_y = m.height, hi_x = -1, hi_y = -1;
+  for (int y = 0; y < m.height; ++y)
+    for (int x = 0; x < m.width; ++x)
+      if (m.at(x, y) > 0.5f) lo_x = std::min(lo_x, x), hi_x = std::max(hi_x, x), lo_y = std::min(lo_y, y), hi_y = std::max(hi_y, y);
+  const int top = int(p.levels.size()) - 1, align = 1 << top;
+  x0 = std::max(0, (lo_x - margin) / align * align);
+  y0 = std::max(0, (lo_y - margin) / align * align);
+  ViewPyramid out;
+  for (int l = 0; l <= top; ++l) {
+    const Image& f = p.levels[l].field;
+    const int lx = x0 >> l, ly = y0 >> l;
+    const int w = std::min(f.width - lx, ((hi_x + margin + 1) >> l) - lx + 1);
+    const int h = std::min(f.height - ly, ((hi_y + margin + 1) >> l) - ly + 1);
+    Camera c = p.levels[l].camera;
+    c.width = w, c.height = h, c.cx -= lx, c.cy -= ly;
+    out.levels.push_back({c, crop(f, lx, ly, w, h)});
+    out.masks.push_back(crop(p.masks[l], lx, ly, w, h));
+  }
+  return out;
+}
+
+Image paste(const Image& part, int x0, int y0, int width, int height) {
+  Image out(width, height, part.channels, 0.f);
+  for (int y = 0; y < part.height; ++y)
+    for (int x = 0; x < part.width; ++x)
+      for (int c = 0; c < part.channels; ++c) out.at(x0 + x, y0 + y, c) = part.at(x, y, c);
+  return out;
+}
+
 void check_input(const MvsInput& in, const MvsOptions& options) {
   const std::size_t n = in.scene.views.size();
   if (n < 2) throw InvalidArgument("capture", "multi-view stereo needs at least 2 views, got " + std::to_string(n));
@@ -212,9 +256,12 @@ MvsResult reconstruct_hair(const MvsInput& in, const MvsOptions& options, const 
     if (options.method == MvsMethod::kLuo) {
       std::vector<const ViewPyramid*> nb;
       for (int v : g.neighbours) nb.push_back(&pyramids[v]);
-      PartialDepth d = partial_depth(pyramids[g.reference], nb, gr.near, gr.far, options.depth);
-      result.depths[g.reference] = std::move(d.depth);
-      result.costs[g.reference] = std::move(d.cost);
+      int x0 = 0, y0 = 0;
+      const ViewPyramid box = crop_to_mask(pyramids[g.reference], 2 * options.depth.aggregation.radius + 2, x0, y0);
+      const Camera& rc = result.scene.views[g.reference].camera;
+      PartialDepth d = partial_depth(box, nb, gr.near, gr.far, options.depth);
+      result.depths[g.reference] = paste(d.depth, x0, y0, rc.width, rc.height);
+      result.costs[g.reference] = paste(d.cost, x0, y0, rc.width, rc.height);
       report.add_stage("depth.sweep", d.sweep_seconds);
       report.add_stage("depth.expansion", d.expansion_seconds);
       report.add_stage("depth.refine", d.refine_seconds);
