@@ -41,7 +41,8 @@ void parabola(float cm, float c0, float cp, double& offset, double& curvature) {
 }  // namespace
 
 PartialDepth partial_depth(const ViewPyramid& reference, const std::vector<const ViewPyramid*>& neighbours,
-                           double near, double far, const PartialDepthOptions& options) {
+                           double near, double far, const PartialDepthOptions& options,
+                           const std::vector<std::pair<double, double>>* hull) {
   validate_fields(options, "depth");
   if (neighbours.empty()) throw InvalidArgument("neighbours", "a partial depth map needs at least one neighbour");
   const int levels = int(reference.levels.size());  // every level of the pyramid is summed
@@ -72,8 +73,16 @@ PartialDepth partial_depth(const ViewPyramid& reference, const std::vector<const
   timer = Timer();
   const int labels = options.labels;
   std::vector<float> data(pixels * labels);
+  if (hull && hull->size() != pixels) throw InvalidArgument("hull", "needs one interval per reference pixel");
   parallel_for(0, pixels, [&](std::size_t i) {
     for (int l = 0; l < labels; ++l) data[i * labels + l] = std::max(total.cost[l][i], 0.f);
+    if (!hull || options.hull_penalty <= 0 || !active[i]) return;
+    const auto [first, last] = (*hull)[i];
+    if (!(first > 0 && last >= first)) return;
+    // A voxel's slack on both sides: the hull is sampled at voxel size.
+    const double lo = depth_to_label(first, near, far, labels) - 1, hi = depth_to_label(last, near, far, labels) + 1;
+    for (int l = 0; l < labels; ++l)
+      if (l < lo || l > hi) data[i * labels + l] += float(options.hull_penalty);
   });
   std::vector<float> right, down;
   orientation_edge_weights(reference.levels[0].field, options.smoothness.sigma_o, right, down);

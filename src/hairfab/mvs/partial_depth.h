@@ -67,6 +67,7 @@ struct RefinementOptions {
 
 struct PartialDepthOptions {
   int labels = 128;
+  double hull_penalty = 4;
   OrientationCostOptions cost;
   AggregationOptions aggregation;
   SmoothnessOptions smoothness;
@@ -77,6 +78,9 @@ struct PartialDepthOptions {
   static void fields(Self& s, V& v) {
     v("labels", s.labels, {.min = 2, .max = 1024, .help = "depth labels of the plane sweep",
                            .ref = "ours: 128 (2 mm steps over a 25 cm hull)", .flag = "labels"});
+    v("hull_penalty", s.hull_penalty,
+      {.min = 0, .max = 100, .help = "data cost added to depths outside a pixel's visual-hull interval (0 = off)",
+       .ref = "ours: the hull bounds the sweep per pixel; 4 = two levels' worth of the worst orientation cost"});
     v("cost", s.cost);
     v("aggregation", s.aggregation);
     v("smoothness", s.smoothness);
@@ -99,10 +103,14 @@ struct PartialDepth {
   double sweep_seconds = 0, expansion_seconds = 0, refine_seconds = 0;
 };
 
-// The depth map of `reference` from `neighbours` over [near, far]. Throws
-// InvalidArgument for bad options or pyramids, or without neighbours.
+// The depth map of `reference` from `neighbours` over [near, far].
+// `hull` (optional): per level-0 pixel the camera-z interval where the masks'
+// visual hull lets hair be (hull_ray_interval; (0, 0) = unknown); depths
+// outside it cost hull_penalty more. Throws InvalidArgument for bad options
+// or pyramids, or without neighbours.
 PartialDepth partial_depth(const ViewPyramid& reference, const std::vector<const ViewPyramid*>& neighbours,
-                           double near, double far, const PartialDepthOptions& options = {});
+                           double near, double far, const PartialDepthOptions& options = {},
+                           const std::vector<std::pair<double, double>>* hull = nullptr);
 
 // w(p, p') of the smoothness term for the edges to the right and below
 // (0 across the image border), from a complex orientation image.

@@ -259,7 +259,16 @@ MvsResult reconstruct_hair(const MvsInput& in, const MvsOptions& options, const 
       int x0 = 0, y0 = 0;
       const ViewPyramid box = crop_to_mask(pyramids[g.reference], 2 * options.depth.aggregation.radius + 2, x0, y0);
       const Camera& rc = result.scene.views[g.reference].camera;
-      PartialDepth d = partial_depth(box, nb, gr.near, gr.far, options.depth);
+      // Per pixel, where the hull lets hair be (with a voxel of slack the
+      // ray-march below starts half a voxel before near).
+      const Camera& bc = box.levels[0].camera;
+      std::vector<std::pair<double, double>> intervals(std::size_t(bc.width) * bc.height, {0.0, 0.0});
+      parallel_for(0, intervals.size(), [&](std::size_t k) {
+        if (box.masks[0].data[k] > 0.5f)
+          intervals[k] = hull_ray_interval(hull, bc, Eigen::Vector2d(k % bc.width + 0.5, k / bc.width + 0.5),
+                                           gr.near, gr.far);
+      });
+      PartialDepth d = partial_depth(box, nb, gr.near, gr.far, options.depth, &intervals);
       result.depths[g.reference] = paste(d.depth, x0, y0, rc.width, rc.height);
       result.costs[g.reference] = paste(d.cost, x0, y0, rc.width, rc.height);
       report.add_stage("depth.sweep", d.sweep_seconds);

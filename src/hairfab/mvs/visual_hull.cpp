@@ -103,15 +103,38 @@ VisualHull carve_visual_hull(const Scene& scene, const std::vector<Image>& masks
       keep[(std::size_t(z) * n + y) * n + x] = seen > 0 && outside <= options.max_outside_fraction * seen;
     }
   });
+  hull.resolution = n;
   for (int z = 0; z < n; ++z)
     for (int y = 0; y < n; ++y)
       for (int x = 0; x < n; ++x)
         if (keep[(std::size_t(z) * n + y) * n + x])
           hull.centres.push_back(hull.lo + hull.voxel * Eigen::Vector3d(x + 0.5, y + 0.5, z + 0.5));
+  hull.occupied = std::move(keep);
   if (hull.centres.empty())
     throw InvalidData("the masks' visual hull is empty: the masks select no common hair (empty masks, or "
                       "cameras that do not look at one subject)");
   return hull;
+}
+
+bool VisualHull::occupied_at(const Eigen::Vector3d& p) const {
+  const Eigen::Vector3d g = (p - lo) / voxel;
+  if (!(g.minCoeff() >= 0 && g.maxCoeff() < resolution)) return false;
+  const int x = int(g.x()), y = int(g.y()), z = int(g.z());
+  return occupied[(std::size_t(z) * resolution + y) * resolution + x] != 0;
+}
+
+std::pair<double, double> hull_ray_interval(const VisualHull& hull, const Camera& camera, const Eigen::Vector2d& pixel,
+                                            double near, double far) {
+  const Eigen::Vector3d a = camera.unproject(pixel, 1.0), c = camera.center();
+  const Eigen::Vector3d per_z = a - c;  // world step per unit of camera z
+  const double step = 0.5 * hull.voxel / per_z.norm();
+  double first = 0, last = 0;
+  for (double z = near; z <= far; z += step)
+    if (hull.occupied_at(c + z * per_z)) {
+      if (first == 0) first = z;
+      last = z;
+    }
+  return {first, last};
 }
 
 std::pair<double, double> hull_depth_range(const VisualHull& hull, const Camera& camera, const Image& mask,

@@ -15,6 +15,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <utility>
 #include <vector>
 
@@ -50,6 +51,9 @@ struct VisualHull {
   Eigen::Vector3d lo = Eigen::Vector3d::Zero(), hi = Eigen::Vector3d::Zero();  // the carved cube
   double voxel = 0;                         // voxel edge length
   std::vector<Eigen::Vector3d> centres;     // voxels kept
+  int resolution = 0;                       // voxels along each side
+  std::vector<std::uint8_t> occupied;       // resolution^3, x fastest: 1 = kept
+  bool occupied_at(const Eigen::Vector3d& p) const;  // false outside the cube
   Eigen::Vector3d centre() const;           // mean of the kept voxels
 };
 
@@ -64,5 +68,13 @@ VisualHull carve_visual_hull(const Scene& scene, const std::vector<Image>& masks
 // when none does.
 std::pair<double, double> hull_depth_range(const VisualHull& hull, const Camera& camera, const Image& mask,
                                            const VisualHullOptions& options = {});
+
+// The camera-z interval [first, last] of the hull along the ray through
+// `pixel` (COLMAP coordinates) between depths near and far, sampled every
+// half voxel; (0, 0) when the ray misses it. Per pixel, this is where hair
+// can be: the mvs data term prices depths outside it (ours, the issue's "the
+// depth range defaults to the masks' visual hull", per pixel).
+std::pair<double, double> hull_ray_interval(const VisualHull& hull, const Camera& camera, const Eigen::Vector2d& pixel,
+                                            double near, double far);
 
 }  // namespace hairfab
