@@ -37,6 +37,9 @@ void aggregate_costs(CostVolume& volume, const Image& guide, const AggregationOp
 
 void accumulate_upsampled(const CostVolume& volume, int width, int height, const std::vector<std::uint8_t>& active,
                           CostVolume& total) {
+  if (width < 1 || height < 1 || active.size() != std::size_t(width) * height)
+    throw InvalidArgument("cost volume", "the active mask must have " + std::to_string(width) + "x" +
+                                             std::to_string(height) + " pixels, got " + std::to_string(active.size()));
   if (total.cost.empty()) {
     total.width = width, total.height = height;
     total.active = active;

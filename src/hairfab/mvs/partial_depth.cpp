@@ -47,6 +47,8 @@ PartialDepth partial_depth(const ViewPyramid& reference, const std::vector<const
   const int levels = int(reference.levels.size());  // every level of the pyramid is summed
   if (levels < 1 || reference.masks.size() < std::size_t(levels))
     throw InvalidArgument("reference", "its pyramid has no levels or no masks");
+  for (int l = 0; l < levels; ++l)
+    require_same_size(reference.levels[l].field, reference.masks[l], "reference mask", 1);
   for (const auto* n : neighbours)
     if (!n || n->levels.size() < std::size_t(levels))
       throw InvalidArgument("neighbours", "a neighbour's pyramid has fewer levels than the reference's");
@@ -121,7 +123,8 @@ PartialDepth partial_depth(const ViewPyramid& reference, const std::vector<const
           if (y + 1 < h) add(i + w, down[i]);
           if (y > 0) add(i - w, down[i - w]);
           const double wm = confidence[i] * scale;
-          next[i] = weights > 0 ? (wm * match[i] + ws * sum / weights) / (wm + ws) : match[i];
+          // (wm + ws = 0: a flat cost and no surface weight; keep the match, not 0 / 0.)
+          next[i] = weights > 0 && wm + ws > 0 ? (wm * match[i] + ws * sum / weights) / (wm + ws) : match[i];
           // Stay within the winning label's cell: the blend refines, it does
           // not re-decide the match.
           next[i] = std::clamp(next[i], grid.labels[i] - 1.0, grid.labels[i] + 1.0);

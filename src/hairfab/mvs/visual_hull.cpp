@@ -93,9 +93,16 @@ VisualHull carve_visual_hull(const Scene& scene, const std::vector<Image>& masks
         const auto& cam = scene.views[v].camera;
         const Eigen::Vector3d pc = cam.world_to_camera(p);
         if (pc.z() <= 0) continue;
-        const auto q = cam.project(p);
-        if (!q || q->x() < 0 || q->y() < 0 || q->x() >= cam.width || q->y() >= cam.height) continue;
+        // Out of frame counts as outside: every camera of a capture frames
+        // the subject, and otherwise the cube's corners, in frame only for
+        // the views that look at them through the subject, survive (a hull
+        // reaching far behind the head, which stretched the depth ranges).
         ++seen;
+        const auto q = cam.project(p);
+        if (!q || q->x() < 0 || q->y() < 0 || q->x() >= cam.width || q->y() >= cam.height) {
+          ++outside;
+          continue;
+        }
         const int r = int(std::ceil(0.87 * hull.voxel * cam.fx / pc.z()));
         const int qx = int(q->x()), qy = int(q->y());
         if (sums[v].count(qx - r, qy - r, qx + r, qy + r) == 0) ++outside;
