@@ -104,6 +104,12 @@ struct Truth {
   std::vector<HairPoint> points;
 };
 
+// StrandDistance samples the strands densely (2M points): build the truth's once.
+const StrandDistance& truth_distance() {
+  static const StrandDistance d(straight_strands(20, 1.0f, 41, 20));
+  return d;
+}
+
 Truth make_truth() {
   Truth t;
   for (int k = 0; k < 20; ++k)
@@ -122,7 +128,7 @@ Truth make_truth() {
 
 TEST(MvsMetrics, PerfectReconstructionScoresOne) {
   const Truth t = make_truth();
-  const StrandDistance d(t.strands);
+  const StrandDistance& d = truth_distance();
   const PointScores s = score_points(t.points, d, t.surface, 1.0);
   EXPECT_EQ(s.distance_mm.count, t.points.size());
   EXPECT_LT(s.distance_mm.p90, 1e-5);
@@ -143,7 +149,7 @@ TEST(MvsMetrics, PerfectReconstructionScoresOne) {
 TEST(MvsMetrics, ShiftedReconstructionFailsBelowAndPassesAboveTheShift) {
   Truth t = make_truth();
   for (auto& p : t.points) p.position.z() += 3;  // 3 mm off the strands' plane
-  const StrandDistance d(t.strands);
+  const StrandDistance& d = truth_distance();
   const PointScores s = score_points(t.points, d, t.surface, 1.0);
   EXPECT_NEAR(s.distance_mm.median, 3, 1e-4);
   EXPECT_NEAR(s.distance_mm.mean, 3, 1e-4);
@@ -171,7 +177,7 @@ TEST(MvsMetrics, ShiftedReconstructionFailsBelowAndPassesAboveTheShift) {
 TEST(MvsMetrics, WrongDirectionsAreNotPrecise) {
   Truth t = make_truth();
   for (auto& p : t.points) p.direction = Eigen::Vector3f(1, 0, 0);  // across the strands
-  const StrandDistance d(t.strands);
+  const StrandDistance& d = truth_distance();
   const PointScores s = score_points(t.points, d, t.surface, 1.0);
   EXPECT_NEAR(s.angle_deg.median, 90, 1e-3);
   EXPECT_DOUBLE_EQ(s.completeness_2mm, 1);  // positions are right
@@ -195,7 +201,7 @@ TEST(MvsMetrics, TruthSurfaceLiftsTheTruthDepths) {
   for (int y = 0; y < 24; ++y)
     for (int x = 0; x < 32; ++x)
       if (x >= 8 && x < 24) depth.at(x, y) = 40.f;
-  const StrandDistance d(straight_strands(20, 1.0f, 41, 20));
+  const StrandDistance& d = truth_distance();
   const auto samples = truth_surface({c}, {depth}, d, 2);
   EXPECT_EQ(samples.size(), std::size_t(8 * 12));
   for (const auto& s : samples) {

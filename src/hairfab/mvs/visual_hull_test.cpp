@@ -7,6 +7,7 @@
 #include <cstdio>
 
 #include "hairfab/render/capture_rig.h"
+#include "hairfab/testing/hair_capture.h"
 #include "hairfab/util/error.h"
 
 namespace hairfab {
@@ -110,6 +111,39 @@ TEST(VisualHull, DefaultOptionsOnATPoseRigAndItsDepthRanges) {
   const auto none = hull_depth_range(hull, s.scene.views[0].camera, empty, o);
   EXPECT_EQ(none.first, 0);
   EXPECT_EQ(none.second, 0);
+}
+
+// Hair masks are not silhouettes (the head hides the back hair from the
+// front views): the default carving keeps the hair, so each view's range
+// brackets the truth depths of its hair pixels.
+TEST(VisualHull, HairCaptureRangesBracketTheTruthDepths) {
+  const auto cap = testing::make_hair_capture(CaptureRig::kTPose32, 96, 64, HairStyle::kWavy, 1500);
+  std::vector<Image> masks;
+  for (const auto& v : cap.views) masks.push_back(v.mask);
+  VisualHullOptions o;
+  o.resolution = 48;
+  const VisualHull hull = carve_visual_hull(cap.scene, masks, o);
+  std::size_t bracketed = 0, hair = 0;
+  double worst_slack = 0;
+  for (std::size_t v = 0; v < cap.views.size(); ++v) {
+    const auto [near, far] = hull_depth_range(hull, cap.scene.views[v].camera, masks[v], o);
+    ASSERT_GT(near, 0);
+    ASSERT_GT(far, near);
+    double lo = 1e30, hi = 0;
+    for (std::size_t i = 0; i < cap.views[v].depth.data.size(); ++i) {
+      const float z = cap.views[v].depth.data[i];
+      if (z <= 0 || masks[v].data[i] < 0.5f) continue;
+      ++hair;
+      bracketed += z >= near && z <= far;
+      lo = std::min<double>(lo, z), hi = std::max<double>(hi, z);
+    }
+    worst_slack = std::max(worst_slack, (far - near) / (hi - lo));
+  }
+  std::printf("tpose32 hair: %.2f %% of hair pixels inside their view's hull range, range / truth range <= %.2f\n",
+              100.0 * double(bracketed) / double(hair), worst_slack);
+  EXPECT_GE(double(bracketed), 0.995 * double(hair));
+  // And not much wider than the hair: a sweep over it keeps its resolution.
+  EXPECT_LT(worst_slack, 2.5);  // 4.2 when out-of-frame voxels were not carved
 }
 
 TEST(VisualHull, EmptyMasksAreInvalidData) {
