@@ -139,17 +139,26 @@ struct Grown {
 Grown grow_one(const Field& field, const MeshHead& head, const Lengths& L, const Vec3f& root,
                const Vec3f& normal, const Vec3f& sign_reference) {
   Grown g;
-  g.points.reserve(std::min(L.max_steps + 1, 4096));
+  g.points.reserve(static_cast<std::size_t>(std::min(L.max_steps + 1, 512)));
   g.points.push_back(root);
   Vec3f x = root + L.head_margin * normal;
   Vec3f field_dir = sign_reference;
-  float closest = field.nearest(x);
+  double s = 0;  // arc length so far
+  float closest = std::numeric_limits<float>::infinity();
+  // Left the hair? (A root under the surface may stay as deep as it was.)
+  const auto left_hair = [&](float nearest) {
+    return nearest > std::max(L.stop_distance, closest + 0.25f * L.stop_distance);
+  };
+  // Drops the last point, which lies outside the hair.
+  const auto drop_last = [&] {
+    s -= (g.points.back() - g.points[g.points.size() - 2]).norm();
+    g.points.pop_back();
+  };
   // Head distance at a known point: the head distance is exact
   // (1-Lipschitz), so it is re-queried only when the strand may be within
   // the margin.
   Vec3f head_known_at = x;
   float head_known = head.signed_distance(x);
-  double s = 0;
   bool first = true;
   const auto blend = [&](double arc, const Vec3f& f) -> Vec3f {
     // From the head normal at the root to the field over root_length
@@ -160,8 +169,17 @@ Grown grow_one(const Field& field, const MeshHead& head, const Lengths& L, const
     const float n = b.norm();
     return n > 1e-6f ? Vec3f(b / n) : f;
   };
+  bool checked = true;  // whether the last point was checked to lie in the hair
   for (int k = 0; k < L.max_steps; ++k) {
     const FieldSample f1 = field.sample(x, field_dir);
+    // The distance check of the point added last is this sample's (one
+    // nearest-point query less per step).
+    checked = true;
+    if (!first && left_hair(f1.nearest)) {
+      drop_last();
+      break;
+    }
+    closest = std::min(closest, f1.nearest);
     if (!f1.ok) break;
     const Vec3f v1 = blend(s, f1.direction);
     const Vec3f xm = x + 0.5f * L.step * v1;
@@ -198,17 +216,15 @@ Grown grow_one(const Field& field, const MeshHead& head, const Lengths& L, const
       head_known_at = next;
     }
     if (!next.allFinite()) break;
-    // Left the hair? (A root under the surface may stay as deep as it was.)
-    const float near = field.nearest(next);
-    if (near > std::max(L.stop_distance, closest + 0.25f * L.stop_distance)) break;
-    closest = std::min(closest, near);
     s += (next - g.points.back()).norm();
     g.points.push_back(next);
+    checked = false;
     x = next;
     field_dir = dir;
     first = false;
     if (s >= L.max_length) break;
   }
+  if (!checked && left_hair(field.nearest(x))) drop_last();
   g.length = s;
   return g;
 }

@@ -89,7 +89,7 @@ struct GrowStrandsOptions {
   template <class Self, class V>
   static void fields(Self& s, V& v) {
     v("max_strands", s.max_strands,
-      {.min = 1, .max = 10'000'000, .help = "number of seeds on the scalp part covered by hair",
+      {.min = 1, .max = 1'000'000, .help = "number of seeds on the scalp part covered by hair",
        .ref = "ours: 5000, a printable/stylize proxy, not a full head of ~100k hairs"});
     v("step", s.step,
       {.min = 0, .max = 1, .min_exclusive = true, .help = "integration step, fraction of the head size",
