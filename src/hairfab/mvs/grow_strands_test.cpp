@@ -8,6 +8,8 @@
 #include <limits>
 #include <random>
 
+#include <tbb/global_control.h>
+
 #include "hairfab/testing/testing.h"
 #include "hairfab/util/error.h"
 
@@ -165,7 +167,9 @@ TEST(GrowStrands, FollowsACurvedField) {
       const float drift = std::acos(std::min(1.f, std::abs(along.dot(tangent)))) * 180.f / kPi;
       EXPECT_LT(drift, 8.f) << "strand " << k << " point " << i;
       // Once on the sheet, the climb is over too.
-      if (r > R - 0.2f) EXPECT_LT(angle, 6.f) << "strand " << k << " point " << i;
+      if (r > R - 0.2f) {
+        EXPECT_LT(angle, 6.f) << "strand " << k << " point " << i;
+      }
       max_angle = std::max(max_angle, angle);
       max_drift = std::max(max_drift, drift);
       EXPECT_LE(r, R + 0.1f);
@@ -178,6 +182,52 @@ TEST(GrowStrands, FollowsACurvedField) {
     EXPECT_NEAR(tip.z(), strand.front().z(), 1.0f);
   }
   std::printf("max angle to the circles %.1f deg, %.1f deg without the radial climb\n", max_angle, max_drift);
+}
+
+TEST(GrowStrands, CombedBackHairGrowsOverTheTop) {
+  // Hair combed back: on the upper hemisphere of radius 11 the directions
+  // are -z - 0.3 y projected onto the sphere (up and back at the front
+  // hairline, back over the crown, down at the back), continued by a
+  // cylinder behind the head (z < 0) down to y = -15. At the front the field
+  // is tangent to the head, so its sign is the growth's choice: forward it
+  // runs down to the forehead and out of the hair, backward over the top
+  // and down the back (lower, and longer).
+  const float R = 11.f, spacing = 0.25f;
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<float> u(-0.3f, 0.3f);
+  std::bernoulli_distribution flip(0.5);
+  std::vector<HairPoint> pts;
+  const int rings = static_cast<int>(std::ceil(0.5f * kPi * R / spacing));
+  for (int j = 0; j < rings; ++j) {
+    const float e = (static_cast<float>(j) + 0.5f + u(rng)) / static_cast<float>(rings) * 0.5f * kPi;
+    const int around = std::max(3, static_cast<int>(std::ceil(2.f * kPi * R * std::cos(e) / spacing)));
+    for (int a = 0; a < around; ++a) {
+      const float phi = (static_cast<float>(a) + 0.5f + u(rng)) / static_cast<float>(around) * 2.f * kPi;
+      const Vec3f n(std::cos(e) * std::cos(phi), std::sin(e), std::cos(e) * std::sin(phi));
+      const Vec3f v(0.f, -0.3f, -1.f);
+      pts.push_back(hair_point(R * n, n, (flip(rng) ? -1.f : 1.f) * (v - v.dot(n) * n)));
+    }
+  }
+  const int around = static_cast<int>(std::ceil(kPi * R / spacing));
+  for (int j = 0; j < static_cast<int>(15.f / spacing); ++j)
+    for (int a = 0; a < around; ++a) {
+      const float phi = kPi + (static_cast<float>(a) + 0.5f + u(rng)) / static_cast<float>(around) * kPi;
+      const Vec3f n(std::cos(phi), 0.f, std::sin(phi));
+      const float y = -(static_cast<float>(j) + 0.5f + u(rng)) * spacing;
+      pts.push_back(hair_point(Vec3f(R * n.x(), y, R * n.z()), n, (flip(rng) ? -1.f : 1.f) * Vec3f(0, -1, 0)));
+    }
+  GrowStrandsOptions opt;
+  opt.max_strands = 150;
+  const Strands s = grow_strands(pts, head_sphere(), LengthUnit::kCentimeter, opt);
+  int front = 0;
+  for (std::size_t k = 0; k < s.num_strands(); ++k) {
+    const auto strand = s.strand(k);
+    if (strand.front().z() < 3.f) continue;
+    ++front;
+    EXPECT_LT(strand.back().z(), 0.f) << "strand " << k;
+    EXPECT_LT(strand.back().y(), -12.f) << "strand " << k;
+  }
+  EXPECT_GE(front, 5);
 }
 
 TEST(GrowStrands, NoHairNearTheHeadIsInvalidData) {
@@ -219,6 +269,11 @@ TEST(GrowStrands, DeterministicValidAndInTheUnit) {
   const Strands a = grow_strands(pts, head_sphere(), LengthUnit::kCentimeter, opt);
   const Strands b = grow_strands(pts, head_sphere(), LengthUnit::kCentimeter, opt);
   EXPECT_TRUE(a == b);
+  {
+    // And on one thread.
+    tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+    EXPECT_TRUE(grow_strands(pts, head_sphere(), LengthUnit::kCentimeter, opt) == a);
+  }
   EXPECT_GT(a.num_strands(), 30u);
   EXPECT_EQ(a.unit, LengthUnit::kCentimeter);
   EXPECT_NO_THROW(a.validate({.allow_empty_strands = false, .allow_single_point = false}));
