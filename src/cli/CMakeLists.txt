@@ -16,6 +16,9 @@ if(HAIRFAB_BUILD_TESTS)
   add_test(NAME stylize_cli COMMAND bash ${PROJECT_SOURCE_DIR}/tests/stylize_cli_test.sh
            $<TARGET_FILE:hairfab> ${HAIRFAB_SHARED_DATA})
   set_tests_properties(stylize_cli PROPERTIES TIMEOUT 600)
+  add_test(NAME mvs_cli COMMAND bash ${PROJECT_SOURCE_DIR}/tests/mvs_cli_test.sh
+           $<TARGET_FILE:hairfab> ${HAIRFAB_SHARED_DATA})
+  set_tests_properties(mvs_cli PROPERTIES TIMEOUT 600)
   # A textured tpose32 capture calibrated by COLMAP's SfM (skips without colmap).
   add_test(NAME colmap_sfm COMMAND bash ${PROJECT_SOURCE_DIR}/tests/colmap_sfm_test.sh
            $<TARGET_FILE:hairfab> ${HAIRFAB_SHARED_DATA})

@@ -11,6 +11,7 @@
 #include "hairfab/io/capture_folder.h"
 #include "hairfab/io/image_io.h"
 #include "hairfab/io/mesh_io.h"
+#include "hairfab/io/strand_io.h"
 #include "hairfab/mvs/hair_points_ply.h"
 #include "hairfab/mvs/mvs_evaluation.h"
 #include "hairfab/mvs/reconstruct_hair.h"
@@ -38,7 +39,9 @@ std::vector<int> parse_view_list(const std::string& text, std::size_t views) {
 
 Command make_mvs_command() {
   struct Opts {
-    std::string capture, output, masks, views, depth_range, truth, report, ablate = "none", oracle;
+    std::string capture, output, masks, views, depth_range, truth, report, ablate = "none", oracle, head,
+        strands_format = "data";
+    bool grow = false;
     MvsOptions settings;
   };
   auto o = std::make_shared<Opts>();
@@ -60,6 +63,11 @@ Command make_mvs_command() {
             app.add_option("--ablate", o->ablate, "none, noagg (no aggregation), norefine, onelevel")
                 ->capture_default_str();
             app.add_option("--report", o->report, "Write stage times, counts and metrics (JSON)");
+            app.add_flag("--grow-strands", o->grow,
+                         "Grow strands from the scalp along the 3D orientation field (needs --head): OUT/strands.FORMAT");
+            app.add_option("--head", o->head, "Head mesh in the capture's frame (+y up), for --grow-strands");
+            app.add_option("--strands-format", o->strands_format, "Format of OUT/strands.* (data|hair|tfx|bin|ply|obj|npy)")
+                ->capture_default_str();
             // --method --scale --labels; the rest by --set (depth.smoothness.lambda=0.5, groups.max_baseline_deg=30).
             bind_option_flags(app, o->settings);
             bind_set_flag(app, o->settings, "mvs");
@@ -70,6 +78,13 @@ Command make_mvs_command() {
               else if (o->ablate == "onelevel") o->settings.orientation.levels = 1;
               else if (o->ablate != "none")
                 throw InvalidArgument("--ablate", "must be none, noagg, norefine or onelevel, got '" + o->ablate + "'");
+              if (o->grow && o->head.empty())
+                throw InvalidArgument("--grow-strands", "needs --head HEAD_MESH (the scalp the strands grow from)");
+              if (!o->grow && !o->head.empty())
+                throw InvalidArgument("--head", "is only used with --grow-strands");
+              const std::optional<io::StrandFormat> strands_format =
+                  o->grow ? strand_format_flag(o->strands_format, "--strands-format") : std::nullopt;
+              const TriMesh head = o->grow ? io::read_mesh(o->head) : TriMesh();
               if (!o->depth_range.empty()) {
                 double near = 0, far = 0;
                 char tail = 0;
@@ -122,6 +137,17 @@ Command make_mvs_command() {
               write_hair_points(result.points, input.unit, fs::path(o->output) / "points.ply");
               if (!result.mesh.positions.empty())
                 io::write_mesh(result.mesh, (fs::path(o->output) / "mesh.ply").string());
+              if (o->grow) {
+                GrowStrandsReport gr;
+                const Strands strands = grow_strands(result.points, head, input.unit, o->settings.strands, &gr);
+                const fs::path path = fs::path(o->output) / ("strands." + o->strands_format);
+                io::write_strands(strands, path, strands_format);
+                result.report.set_counter("strands.grown", std::int64_t(gr.grown));
+                result.report.set_counter("strands.seeds", std::int64_t(gr.seeds));
+                result.report.set_metric("strands.mean_length", gr.mean_length);
+                say("wrote " + path.string() + " (" + std::to_string(strands.num_strands()) + " strands from " +
+                    std::to_string(gr.seeds) + " scalp seeds)");
+              }
               if (!o->truth.empty()) {
                 evaluate_mvs(result, read_mvs_truth(o->truth, input.scene));
                 const Report& r = result.report;

@@ -149,6 +149,7 @@ void MvsOptions::validate() const {
   orientation.validate();
   patchmatch.validate();
   poisson.validate("mvs.poisson");
+  strands.validate();
 }
 
 MvsResult reconstruct_hair(const MvsInput& in, const MvsOptions& options, const MvsProgress& progress) {

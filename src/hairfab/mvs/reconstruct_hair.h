@@ -31,6 +31,7 @@
 #include "hairfab/core/units.h"
 #include "hairfab/geometry/poisson.h"
 #include "hairfab/mvs/depth_fusion.h"
+#include "hairfab/mvs/grow_strands.h"
 #include "hairfab/mvs/partial_depth.h"
 #include "hairfab/mvs/patchmatch_stereo.h"
 #include "hairfab/mvs/view_groups.h"
@@ -62,6 +63,7 @@ struct MvsOptions {
   PatchMatchOptions patchmatch;
   FusionOptions fusion;
   PoissonOptions poisson;
+  GrowStrandsOptions strands;  // --grow-strands (grow_strands.h)
 
   template <class Self, class V>
   static void fields(Self& s, V& v) {
@@ -80,6 +82,7 @@ struct MvsOptions {
     v("patchmatch", s.patchmatch);
     v("fusion", s.fusion);
     v("poisson", s.poisson);
+    v("strands", s.strands);
   }
   void validate() const;
 };

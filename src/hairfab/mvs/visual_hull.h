@@ -7,8 +7,10 @@
 // of a capture looks at the subject) are carved by the hair masks. A hair
 // mask is not a silhouette: the head hides hair behind it (a voxel of the
 // back hair projects onto the face in the front views). So a voxel is carved
-// only when more than `max_outside_fraction` of the views that see it in
-// frame see it outside their mask (ours: 0.25, which keeps the back of the
+// only when more than `max_outside_fraction` of the views see it outside
+// their mask (a projection outside a view's frame counts as outside: the
+// rigs frame the whole subject, so the cube's far corners, in frame mostly
+// for views that look at them through the subject, are carved) (ours: 0.25, which keeps the back of the
 // head in tpose32 and ring8, where at most a quarter of the views look at
 // the face through it). A voxel's test looks at the mask in a window of its
 // projected radius (conservative: thin strands are not carved).
