@@ -9,7 +9,7 @@ set_target_properties(hairfab_python PROPERTIES
   OUTPUT_NAME hairfab
   LIBRARY_OUTPUT_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}")
 target_link_libraries(hairfab_python PRIVATE hairfab::io hairfab::strands hairfab::geometry hairfab::printable
-                      hairfab::render hairfab::stylize)
+                      hairfab::render hairfab::stylize hairfab::mvs)
 target_compile_definitions(hairfab_python PRIVATE HAIRFAB_VERSION="${PROJECT_VERSION}")
 hairfab_target_defaults(hairfab_python)
 

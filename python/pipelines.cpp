@@ -12,6 +12,10 @@
 #include "hairfab/io/capture_folder.h"
 #include "hairfab/stylize/stylize_image.h"
 #include "hairfab/stylize/stylize_mesh.h"
+#include "hairfab/mvs/grow_strands.h"
+#include "hairfab/mvs/mvs_evaluation.h"
+#include "hairfab/mvs/reconstruct_hair.h"
+#include "hairfab/orient/orientation_field.h"
 
 namespace hairfab::python {
 namespace fs = std::filesystem;
@@ -97,7 +101,7 @@ void bind_pipelines(py::module_& m) {
   register_options("stylize", {option_group<StylizeMeshOptions>()});
   m.def(
       "stylize",
-      [](const TriMesh& proxy, const fs::path& scene, const fs::path& masks, const std::string& profile,
+      [](const TriMesh& proxy, const fs::path& scene, const std::string& masks, const std::string& profile,
          py::kwargs kwargs) {
         StylizeMeshOptions options;
         apply_options(options, group_json(split_kwargs(kwargs), ""), "");
@@ -112,19 +116,99 @@ void bind_pipelines(py::module_& m) {
         StylizeMeshResult result;
         {
           py::gil_scoped_release release;
-          const io::CaptureFolder capture = io::read_capture_folder(scene, {.masks_dir = masks});
+          const io::CaptureFolder capture = io::read_capture_folder(scene, {.masks_dir = fs::path(masks)});
           std::vector<Camera> cameras;
           for (const View& v : capture.scene.views) cameras.push_back(v.camera);
           result = stylize_mesh(proxy, cameras, capture.images, capture.masks, options);
         }
         return py::make_tuple(std::move(result.mesh), report_dict(result.report));
       },
-      py::arg("mesh"), py::arg("scene"), py::arg("masks") = fs::path(), py::arg("profile") = "",
+      py::arg("mesh"), py::arg("scene"), py::arg("masks") = "", py::arg("profile") = "",
       "Proxy TriMesh (closed; hair = its hair_mask) + capture folder (sparse/0, images/, masks/) -> "
       "(stylized, colored, displaced TriMesh, report dict) (Echevarria et al. 2014; "
       "profile: box, sine or a wisp profile file, as the CLI's --profile; "
       "stylize/stylize_mesh.h). Options: hairfab.options('stylize') (iterations=3, "
       "displacement={'phi_mm': 3}, geometry=False, ...).");
+
+  register_options("orientation_field", {option_group<OrientationFieldOptions>()});
+  m.def(
+      "orientation_field",
+      [](py::handle image, py::handle mask, py::kwargs kwargs) {
+        OrientationFieldOptions options;
+        apply_options(options, group_json(split_kwargs(kwargs), ""), "");
+        const Image input = array_to_image(image, "image");
+        std::optional<Image> m;
+        if (!mask.is_none()) m = array_to_image(mask, "mask");
+        std::vector<Image> levels;
+        {
+          py::gil_scoped_release release;
+          levels = orientation_pyramid(input, m ? &*m : nullptr, options);
+        }
+        py::list out;
+        for (Image& level : levels) out.append(image_to_array(std::move(level)));
+        return out;
+      },
+      py::arg("image"), py::arg("mask") = py::none(),
+      "List of (H_l, W_l, 3) orientation fields (angle in [0, pi) counter-clockwise on screen, confidence, "
+      "valid), level 0 at full size, then halved: Luo et al. 2012's oriented DoG bank "
+      "(orient/orientation_field.h). Options: hairfab.options('orientation_field') (orientations=180, levels=3).");
+
+  register_options("mvs", {option_group<MvsOptions>()});
+  m.def(
+      "mvs",
+      // Optional folders as strings: pybind11 turns an empty fs::path default
+      // into pathlib's Path('') == '.', which would name the current folder.
+      [](const fs::path& capture, const std::string& masks, const std::vector<int>& views, const std::string& truth,
+         const std::string& oracle, const TriMesh* head, py::kwargs kwargs) {
+        MvsOptions options;
+        apply_options(options, group_json(split_kwargs(kwargs), ""), "");
+        MvsResult result;
+        std::optional<Strands> strands;
+        LengthUnit unit = LengthUnit::kUnknown;
+        {
+          py::gil_scoped_release release;
+          const MvsInput input = read_mvs_capture(capture, masks, views, oracle);
+          unit = input.unit;
+          result = reconstruct_hair(input, options);
+          if (head) strands = grow_strands(result.points, *head, input.unit, options.strands);
+          if (!truth.empty()) evaluate_mvs(result, read_mvs_truth(fs::path(truth), input.scene));
+        }
+        const std::size_t n = result.points.size();
+        py::array_t<float> positions({n, std::size_t(3)}), normals({n, std::size_t(3)}),
+            directions({n, std::size_t(3)}), confidence(n);
+        py::array_t<std::int32_t> view(n);
+        for (std::size_t i = 0; i < n; ++i) {
+          const HairPoint& p = result.points[i];
+          for (int k = 0; k < 3; ++k) {
+            positions.mutable_at(i, k) = p.position[k];
+            normals.mutable_at(i, k) = p.normal[k];
+            directions.mutable_at(i, k) = p.direction[k];
+          }
+          confidence.mutable_at(i) = p.confidence;
+          view.mutable_at(i) = p.view;
+        }
+        py::dict out;
+        out["positions"] = positions, out["normals"] = normals, out["directions"] = directions;
+        out["confidence"] = confidence, out["view"] = view;
+        py::list depths;
+        for (Image& d : result.depths) {
+          if (d.empty()) depths.append(py::none());
+          else depths.append(image_to_array(std::move(d)));
+        }
+        out["depths"] = depths;
+        out["mesh"] = std::move(result.mesh);
+        out["strands"] = strands ? py::cast(std::move(*strands)) : py::none();
+        out["unit"] = std::string(unit_name(unit));
+        out["report"] = report_dict(result.report);
+        return out;
+      },
+      py::arg("capture"), py::arg("masks") = "", py::arg("views") = std::vector<int>{}, py::arg("truth") = "",
+      py::arg("oracle") = "", py::arg("head") = nullptr,
+      "Capture folder (sparse/0, images/, masks/) -> dict of the oriented hair points (positions, normals, "
+      "directions, confidence, view: numpy arrays), depths (per view, None for non-references), mesh "
+      "(screened Poisson), strands (grown from `head`'s scalp when head is given), report (with the truth "
+      "metrics when truth= names a synthetic capture) (Luo et al. 2012; mvs/reconstruct_hair.h). Options: "
+      "hairfab.options('mvs') (method='ncc', depth={'labels': 64}, scale=0.5, ...).");
 
   register_options("compare", {option_group<FidelityOptions>()});
   m.def(

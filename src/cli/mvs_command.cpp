@@ -8,7 +8,6 @@
 #include <sstream>
 
 #include "command.h"
-#include "hairfab/io/capture_folder.h"
 #include "hairfab/io/image_io.h"
 #include "hairfab/io/mesh_io.h"
 #include "hairfab/io/strand_io.h"
@@ -21,15 +20,15 @@
 namespace hairfab::cli {
 namespace {
 
-std::vector<int> parse_view_list(const std::string& text, std::size_t views) {
+std::vector<int> parse_view_list(const std::string& text) {
   std::vector<int> out;
   std::stringstream ss(text);
   std::string item;
   while (std::getline(ss, item, ',')) {
     char* end = nullptr;
     const long v = std::strtol(item.c_str(), &end, 10);
-    if (item.empty() || *end || v < 0 || std::size_t(v) >= views)
-      throw InvalidArgument("--views", "'" + item + "' is not a view index in [0, " + std::to_string(views) + ")");
+    if (item.empty() || *end || v < 0 || v > 1'000'000)
+      throw InvalidArgument("--views", "'" + item + "' is not a view index");
     out.push_back(int(v));
   }
   return out;
@@ -94,32 +93,8 @@ Command make_mvs_command() {
                   throw InvalidArgument("--depth-range", "needs 0 < NEAR < FAR, got '" + o->depth_range + "'");
                 o->settings.near = near, o->settings.far = far;
               }
-              io::CaptureFolderOptions co;
-              co.masks_dir = o->masks;
-              io::CaptureFolder capture = io::read_capture_folder(o->capture, co);
-              if (capture.num_masks() != capture.scene.views.size())
-                throw InvalidArgument("masks", o->capture + ": mvs needs a hair mask per view (masks/), found " +
-                                                   std::to_string(capture.num_masks()) + " of " +
-                                                   std::to_string(capture.scene.views.size()));
-              MvsInput input;
-              input.scene = capture.scene;
-              input.images = std::move(capture.images);
-              input.masks = std::move(capture.masks);
-              if (fs::exists(fs::path(o->capture) / "strands.data"))
-                input.unit = LengthUnit::kCentimeter;  // hairfab capture's strands (generator: cm)
-              if (!o->views.empty()) {
-                const auto keep = parse_view_list(o->views, input.scene.views.size());
-                MvsInput sub;
-                sub.unit = input.unit;
-                for (int v : keep) {
-                  sub.scene.views.push_back(input.scene.views[v]);
-                  sub.images.push_back(input.images[v]);
-                  sub.masks.push_back(input.masks[v]);
-                }
-                input = std::move(sub);
-              }
-              if (!o->oracle.empty())
-                input.orientations = read_mvs_truth(o->oracle, input.scene).orientations;
+              const MvsInput input = read_mvs_capture(
+                  o->capture, o->masks, o->views.empty() ? std::vector<int>{} : parse_view_list(o->views), o->oracle);
               say(o->capture + ": " + std::to_string(input.scene.views.size()) + " views with masks" +
                   (o->oracle.empty() ? "" : " (oracle orientations from " + o->oracle + ")"));
               MvsResult result = reconstruct_hair(input, o->settings, [](const std::string& stage, std::size_t done,

@@ -7,6 +7,8 @@ import gc
 import threading
 import time
 
+import shutil
+
 import numpy as np
 import pytest
 
@@ -412,6 +414,10 @@ def test_stylize_colors_a_proxy_from_a_capture(tmp_path, hairstyle, head):
     out = tmp_path / "cap"
     hairfab.capture(hairstyle, out, head=head, rig="ring8", cameras={"width": 64, "height": 48},
                     render={"samples_per_pixel": 1})
+    # Without masks (every pixel may colour the proxy): at 64x48 the sparse
+    # fibres' masks cover almost none of the head, whose vertices are all
+    # "hair" here; a missing masks/ folder means no masks.
+    shutil.rmtree(out / "masks")
     mesh, report = hairfab.stylize(head, out, iterations=1, displacement={"phi_mm": 2}, print_height_mm=50)
     assert mesh.num_vertices == head.num_vertices
     colors = mesh.colors
@@ -437,3 +443,39 @@ def test_orientation_map_of_vertical_stripes_is_half_pi():
     o = hairfab.orientation_map(image)
     assert o.shape == (48, 48, 3)
     assert abs(o[24, 24, 0] - np.pi / 2) < 0.02 and o[24, 24, 1] > 0.9 and o[24, 24, 2] == 1
+
+
+def test_orientation_field_recovers_stripe_angles():
+    # Stripes running from lower left to upper right on screen: pi/4.
+    y, x = np.mgrid[0:64, 0:64]
+    image = (0.5 + 0.4 * np.sin(2 * np.pi * (x + y) / np.sqrt(2) / 6)).astype(np.float32)
+    levels = hairfab.orientation_field(image, orientations=90, levels=2)
+    assert [l.shape for l in levels] == [(64, 64, 3), (32, 32, 3)]
+    centre = levels[0][16:48, 16:48]
+    assert abs(np.median(centre[..., 0]) - np.pi / 4) < np.radians(1)
+    assert np.median(centre[..., 1]) > 0.5 and (centre[..., 2] == 1).all()
+    with pytest.raises(hairfab.InvalidArgument):
+        hairfab.orientation_field(image, orientations=1)
+
+
+def test_mvs_reconstructs_oriented_points_and_grows_strands(tmp_path, hairstyle, head):
+    cap = tmp_path / "cap"
+    hairfab.capture(hairstyle, cap, head=head, rig="tpose32", cameras={"width": 160, "height": 108},
+                    render={"samples_per_pixel": 1})
+    # Two T groups (views 0-7), truth orientations (the oracle) and the truth metrics.
+    r = hairfab.mvs(cap, views=list(range(8)), oracle=str(cap), truth=str(cap), head=head,
+                    depth={"labels": 32}, mesh=False)
+    n = r["positions"].shape[0]
+    assert n > 20 and r["normals"].shape == (n, 3) and r["directions"].shape == (n, 3)
+    np.testing.assert_allclose(np.linalg.norm(r["directions"], axis=1), 1, atol=1e-3)
+    assert set(np.unique(r["view"])) <= {0, 4}
+    assert sum(d is not None for d in r["depths"]) == 2
+    metrics = dict(r["report"]["metrics"])
+    assert metrics["orientation.within_10deg"] == 1.0  # the oracle's own fields
+    assert metrics["points.median_mm"] < 10
+    assert r["strands"] is not None and r["strands"].num_strands > 0
+    with pytest.raises(hairfab.InvalidArgument):
+        hairfab.mvs(cap, views=[0])
+    with pytest.raises(hairfab.InvalidArgument):
+        hairfab.mvs(cap, method="sgm")
+    assert "depth.labels" in [o["path"] for o in hairfab.options("mvs")]

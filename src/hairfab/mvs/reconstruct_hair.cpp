@@ -4,6 +4,8 @@
 #include <cmath>
 #include <string>
 
+#include "hairfab/io/capture_folder.h"
+#include "hairfab/io/image_io.h"
 #include "hairfab/util/error.h"
 #include "hairfab/util/log.h"
 #include "hairfab/util/options.h"
@@ -150,6 +152,33 @@ void MvsOptions::validate() const {
   patchmatch.validate();
   poisson.validate("mvs.poisson");
   strands.validate();
+}
+
+MvsInput read_mvs_capture(const std::filesystem::path& dir, const std::filesystem::path& masks_dir,
+                          const std::vector<int>& views, const std::filesystem::path& oracle) {
+  io::CaptureFolderOptions co;
+  co.masks_dir = masks_dir;
+  io::CaptureFolder capture = io::read_capture_folder(dir, co);
+  if (capture.num_masks() != capture.scene.views.size())
+    throw InvalidArgument("masks", dir.string() + ": mvs needs a hair mask per view (masks/), found " +
+                                       std::to_string(capture.num_masks()) + " of " +
+                                       std::to_string(capture.scene.views.size()));
+  MvsInput input;
+  if (std::filesystem::exists(dir / "strands.data")) input.unit = LengthUnit::kCentimeter;
+  for (std::size_t k = 0; k < (views.empty() ? capture.scene.views.size() : views.size()); ++k) {
+    const int v = views.empty() ? int(k) : views[k];
+    if (v < 0 || std::size_t(v) >= capture.scene.views.size())
+      throw InvalidArgument("views", std::to_string(v) + " is not a view index in [0, " +
+                                         std::to_string(capture.scene.views.size()) + ")");
+    input.scene.views.push_back(capture.scene.views[v]);
+    input.images.push_back(std::move(capture.images[v]));
+    input.masks.push_back(std::move(capture.masks[v]));
+  }
+  for (const auto& view : input.scene.views)
+    if (!oracle.empty())
+      input.orientations.push_back(io::read_image(
+          oracle / "orientation" / (std::filesystem::path(view.image_name).stem().string() + ".exr")));
+  return input;
 }
 
 MvsResult reconstruct_hair(const MvsInput& in, const MvsOptions& options, const MvsProgress& progress) {

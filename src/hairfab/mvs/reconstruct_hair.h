@@ -21,6 +21,7 @@
 #pragma once
 
 #include <cstdint>
+#include <filesystem>
 #include <functional>
 #include <string>
 #include <vector>
@@ -113,6 +114,16 @@ struct MvsResult {
   TriMesh mesh;
   Report report;
 };
+
+// A capture folder (io/capture_folder.h) as mvs input: every view needs a
+// mask (InvalidArgument otherwise); the unit is cm when the folder holds
+// `hairfab capture`'s strands.data (the generator's unit), else unknown.
+// `views` (optional) keeps only those view indices, in that order
+// (InvalidArgument for an index out of range); `oracle` (optional) reads
+// that capture's truth orientation maps as the orientations. Throws IoError
+// as read_capture_folder.
+MvsInput read_mvs_capture(const std::filesystem::path& dir, const std::filesystem::path& masks_dir = {},
+                          const std::vector<int>& views = {}, const std::filesystem::path& oracle = {});
 
 // Progress: called with (stage, done, total) as work finishes.
 using MvsProgress = std::function<void(const std::string&, std::size_t, std::size_t)>;
