@@ -44,12 +44,13 @@ run() {  # LABEL CAPTURE ARGS...
   local label=$1 cap=$2
   shift 2
   local out="$WORK/out_$(echo "$label" | tr ' /,=.' '_____')"
-  local t
-  t=$( { /usr/bin/time -f "%e %M" "$HF" mvs "$cap" -o "$out" --truth "$cap" --report "$out.json" "$@" \
-          >/dev/null 2>"$out.log"; } 2>&1 | tail -1) || { echo "$label: failed (see $out.log)" >&2; return; }
-  tail -1 "$out.log" | grep -q . || true
-  echo -e "$label\t$out.json\t$t" >> "$ROWS"
-  echo "done: $label ($t)" >&2
+  if ! /usr/bin/time -f "%e %M" -o "$out.time" "$HF" mvs "$cap" -o "$out" --truth "$cap" --report "$out.json" \
+       "$@" >/dev/null 2>"$out.log"; then
+    echo "$label: failed (see $out.log)" >&2
+    return
+  fi
+  echo -e "$label\t$out.json\t$(tail -1 "$out.time")" >> "$ROWS"
+  echo "done: $label ($(tail -1 "$out.time"))" >&2
 }
 
 wavy=$(capture wavy tpose32 flash)
@@ -73,13 +74,14 @@ fi
 import json, sys
 rows = [l.rstrip("\n").split("\t") for l in open(sys.argv[1]) if l.strip()]
 print(f"Resolution {sys.argv[2]}; lengths in mm; P/R/F1 at (2 mm, 20 deg), (3 mm, 30 deg), (4 mm, 40 deg).\n")
-print("| run | depth mean / median | coverage | points median / p90 | complete 2 / 5 mm | direction median | 2D within 10 deg | F1 2/3/4 mm | time | memory |")
+print("| run | depth mean / median (coverage) | before fusion | points median / p90 | complete 2 / 5 mm | direction median | 2D within 10 deg | F1 2/3/4 mm | time | memory |")
 print("|---|---|---|---|---|---|---|---|---|---|")
 for label, path, t in rows:
     m = dict(json.load(open(path))["metrics"])
     sec, kb = t.split()
     f1 = "/".join(f"{m.get(f'pr.{d}_{a}.f1', float('nan')):.2f}" for d, a in ((2, 20), (3, 30), (4, 40)))
-    print(f"| {label} | {m['depth.mean_mm']:.1f} / {m['depth.median_mm']:.1f} | {100*m['depth.coverage']:.0f} % "
+    print(f"| {label} | {m['depth.mean_mm']:.1f} / {m['depth.median_mm']:.1f} ({100*m['depth.coverage']:.0f} %) "
+          f"| {m['depth_raw.mean_mm']:.1f} / {m['depth_raw.median_mm']:.1f} ({100*m['depth_raw.coverage']:.0f} %) "
           f"| {m['points.median_mm']:.2f} / {m['points.p90_mm']:.1f} | {100*m['completeness.2mm']:.0f} / {100*m['completeness.5mm']:.0f} % "
           f"| {m['direction.median_deg']:.1f} | {100*m['orientation.within_10deg']:.0f} % | {f1} | {float(sec):.0f} s | {int(kb)/1e6:.2f} GB |")
 PY

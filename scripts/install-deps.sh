@@ -17,8 +17,9 @@ packages=(
   libopen3d-dev libfmt-dev libopenvdb-dev libboost-iostreams-dev
   # real clients the tests check printable meshes and synthetic captures with
   admesh prusa-slicer colmap
-  # the capture test compares COLMAP's re-export with ours in a few lines of Python
-  python3
+  # the capture test compares COLMAP's re-export with ours in a few lines of Python;
+  # the COLMAP SfM test writes its feature masks with PIL
+  python3 python3-pil
   # the hairfab Python module (python/), its pytest suite and its example
   python3-dev pybind11-dev python3-pybind11 python3-numpy python3-pytest python3-matplotlib
 )

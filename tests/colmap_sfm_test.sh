@@ -12,9 +12,8 @@
 # from the capture's hair masks, dilated): the fibres' rendered texture and
 # highlights move between views and bias the bundle adjustment.
 #
-# Left for later steps (an `mvs` run on COLMAP's cameras): the capture in
-# $T/cap, COLMAP's registered model in $T/sfm/sparse/0 (binary) and
-# $T/sfm/txt (text), the aligned model (truth frame) in $T/sfm/aligned.
+# Then `hairfab mvs` runs on COLMAP's cameras (the aligned model with the
+# capture's photos and masks), scored against the capture's truth.
 # Skips (exit 77) when colmap is not on PATH.
 # Usage: colmap_sfm_test.sh HAIRFAB [SHARED_DATA]
 set -uo pipefail
@@ -138,5 +137,14 @@ check sfm_aligned 0 '^ALIGNED$' -- align "$T/cap/sparse/0" "$S/txt" "$S/aligned"
 align "$T/cap/sparse/0" "$S/txt" "$S/aligned" | sed 's/^/  /'
 # The aligned model is one hairfab reads.
 check sfm_aligned_reads 0 '"views": 32' -- "$HF" info --json "$S/aligned"
+# mvs on COLMAP's cameras, not ours: the aligned model (truth frame, so
+# that --truth scores it) with the capture's photos and masks.
+mkdir -p "$T/colmapcap/sparse"
+cp -r "$S/aligned" "$T/colmapcap/sparse/0"
+ln -s "$T/cap/images" "$T/colmapcap/images"
+ln -s "$T/cap/masks" "$T/colmapcap/masks"
+check mvs_on_colmap 0 'wrote .*8 depth maps' -- "$HF" mvs "$T/colmapcap" -o "$T/mvs" --scale 0.5 --labels 48 \
+  --truth "$T/cap" --report "$T/mvs.json"
+check mvs_on_colmap_metrics 0 '"points.median_mm"' -- cat "$T/mvs.json"
 echo "colmap_sfm_test: $pass passed, $fail failed in $SECONDS s"
 [ "$fail" = 0 ]

@@ -4,6 +4,10 @@
 #include <cstdio>
 
 #include "command.h"
+#include "hairfab/mvs/grow_strands.h"
+#include "hairfab/mvs/hair_points_ply.h"
+#include "hairfab/mvs/mvs_evaluation.h"
+#include "hairfab/mvs/reconstruct_hair.h"
 #include "hairfab/io/dir_field.h"
 #include "hairfab/io/capture_folder.h"
 #include "hairfab/io/image_io.h"
@@ -211,6 +215,50 @@ Command make_demo_command() {
                             "hair_stylized.ply/3mf", styl.report.check.printable() ? "printable" : "NOT printable",
                             styl.mesh.num_vertices(), stylize_timer.seconds());
                 if (!styl.report.check.printable()) throw InvalidData("demo: the stylized mesh is not printable");
+              }
+              // Multi-view hair capture (Luo et al. 2012): a tpose32 capture
+              // of the same hairstyle, orientation-field stereo, strands grown
+              // from the scalp along the reconstructed 3D orientations, and
+              // the printable mesh of those strands with its preview: the
+              // chain photos -> hair geometry -> printable.
+              {
+                const Timer mvs_timer;
+                const HairScene scene(s, &head);
+                const auto [lo, hi] = scene.bounds();
+                CaptureRigOptions rig_options;
+                rig_options.width = 324, rig_options.height = 216;
+                const Scene rig =
+                    make_capture_rig(CaptureRig::kTPose32, lo.cast<double>(), hi.cast<double>(), rig_options);
+                SyntheticCaptureOptions capture_options;
+                capture_options.render.samples_per_pixel = 2;
+                write_synthetic_capture(scene, s, &head, rig, capture_options, dir / "capture_tpose32");
+                MvsOptions mvs_options;
+                mvs_options.depth.labels = 64;
+                const MvsInput input = read_mvs_capture(dir / "capture_tpose32");
+                MvsResult mvs = reconstruct_hair(input, mvs_options);
+                const Strands grown = grow_strands(mvs.points, head, input.unit, mvs_options.strands);
+                evaluate_mvs(mvs, read_mvs_truth(dir / "capture_tpose32", input.scene));
+                write_hair_points(mvs.points, input.unit, dir / "mvs_points.ply");
+                if (!mvs.mesh.positions.empty()) io::write_mesh(mvs.mesh, dir / "mvs_mesh.ply");
+                io::write_strands(grown, dir / "mvs_strands.data");
+                write_json_file(to_json(mvs.report), dir / "mvs_report.json");
+                PrintableOptions grown_options;
+                grown_options.measure = false;
+                const TriMesh grown_mesh = make_printable(grown, &head, grown_options);
+                io::write_mesh(grown_mesh, dir / "mvs_printable.stl");
+                const HairScene grown_scene(grown, &head);
+                const Camera camera = frame_box(lo.cast<double>(), hi.cast<double>(),
+                                                Eigen::Vector3d(0.6, 0.25, 1.0), 480, 480);
+                TriMesh preview = grown_mesh;
+                preview.colors.assign(preview.num_vertices(), Eigen::Vector3f(0.45f, 0.3f, 0.18f));
+                TriMesh skin = head;
+                skin.colors.assign(skin.num_vertices(), Eigen::Vector3f(0.75f, 0.55f, 0.45f));
+                preview.append(skin);
+                io::write_linear_image(render_mesh(preview, camera), dir / "mvs_printable_preview.png");
+                std::printf("  %-22s capture (32 views), %zu oriented points (median %.1f mm from the strands), "
+                            "%zu grown strands, printable mesh (%.1f s)\n",
+                            "mvs_*.ply/data/stl", mvs.points.size(), mvs.report.metric("points.median_mm"),
+                            grown.num_strands(), mvs_timer.seconds());
               }
               StrandStats stats = compute_strand_stats(s);
               std::string table = format_strand_stats(stats, s.unit);

@@ -51,7 +51,7 @@ Command make_mvs_command() {
             app.add_option("capture", o->capture, "Capture folder: sparse/0 (COLMAP text or binary), images/, masks/")
                 ->required();
             app.add_option("-o,--output", o->output,
-                           "Output folder: orientation/*.exr, depth/*.exr, points.ply, mesh.ply")
+                           "Output folder: orientation/*.exr, depth/*.exr (fused), depth_raw/*.exr, points.ply, mesh.ply")
                 ->required();
             app.add_option("--masks", o->masks, "Hair masks folder (default: CAPTURE/masks)");
             app.add_option("--views", o->views, "Only these views (comma-separated indices; default all)");
@@ -103,11 +103,14 @@ Command make_mvs_command() {
               });
               fs::create_directories(fs::path(o->output) / "orientation");
               fs::create_directories(fs::path(o->output) / "depth");
+              fs::create_directories(fs::path(o->output) / "depth_raw");
               for (std::size_t i = 0; i < result.scene.views.size(); ++i) {
                 const std::string stem = fs::path(result.scene.views[i].image_name).stem().string();
                 io::write_image(result.orientations[i], fs::path(o->output) / "orientation" / (stem + ".exr"));
-                if (!result.depths[i].empty())
+                if (!result.depths[i].empty()) {
                   io::write_image(result.depths[i], fs::path(o->output) / "depth" / (stem + ".exr"));
+                  io::write_image(result.raw_depths[i], fs::path(o->output) / "depth_raw" / (stem + ".exr"));
+                }
               }
               write_hair_points(result.points, input.unit, fs::path(o->output) / "points.ply");
               if (!result.mesh.positions.empty())
@@ -128,9 +131,10 @@ Command make_mvs_command() {
                 const Report& r = result.report;
                 char line[512];
                 std::snprintf(line, sizeof line,
-                              "truth: depth mean %.2f median %.2f mm (coverage %.0f %%); points median %.2f mm, "
+                              "truth: depth mean %.2f median %.2f mm (coverage %.0f %%; before fusion %.2f / %.2f mm); points median %.2f mm, "
                               "completeness 5 mm %.0f %%; direction median %.1f deg; 2D within 10 deg %.0f %%",
                               r.metric("depth.mean_mm"), r.metric("depth.median_mm"), 100 * r.metric("depth.coverage"),
+                              r.metric("depth_raw.mean_mm"), r.metric("depth_raw.median_mm"),
                               r.metric("points.median_mm"), 100 * r.metric("completeness.5mm"),
                               r.metric("direction.median_deg"), 100 * r.metric("orientation.within_10deg"));
                 say(line);

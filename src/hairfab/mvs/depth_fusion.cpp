@@ -103,7 +103,7 @@ std::vector<HairPoint> fuse_depth_maps(const std::vector<FusionView>& views, con
           }
         }
         ++st.kept;
-        rows[y].push_back({X.cast<float>(), normal.cast<float>(), dir.cast<float>(), float(confidence), int(r)});
+        rows[y].push_back({X.cast<float>(), normal.cast<float>(), dir.cast<float>(), float(confidence), int(r), y * w + x});
       }
     });
     for (int y = 0; y < h; ++y) {

@@ -69,6 +69,7 @@ struct HairPoint {
   Eigen::Vector3f position, normal, direction;
   float confidence = 0;  // of the direction, [0, 1]
   int view = 0;          // the reference it came from
+  int pixel = -1;        // y * width + x in that reference's depth map (-1: unknown, e.g. read from a file)
 };
 
 struct FusionStats {

@@ -29,8 +29,8 @@ MvsTruth read_mvs_truth(const std::filesystem::path& dir, const Scene& scene, do
 void evaluate_mvs(MvsResult& result, const MvsTruth& truth) {
   Report& report = result.report;
   const std::size_t n = result.scene.views.size();
-  std::vector<double> errors, angles;
-  std::size_t truth_pixels = 0, covered = 0;
+  std::vector<double> errors, raw_errors, angles;
+  std::size_t truth_pixels = 0, covered = 0, raw_covered = 0;
   std::vector<Camera> ref_cameras;
   std::vector<Image> ref_truth;
   for (std::size_t i = 0; i < n; ++i) {
@@ -55,6 +55,8 @@ void evaluate_mvs(MvsResult& result, const MvsTruth& truth) {
     Image td = at_size(truth.depths[i]);
     const auto [t, cov] = depth_errors(result.depths[i], td, truth.mm_per_unit, errors);
     truth_pixels += t, covered += cov;
+    if (i < result.raw_depths.size() && !result.raw_depths[i].empty())
+      raw_covered += depth_errors(result.raw_depths[i], td, truth.mm_per_unit, raw_errors).second;
     ref_cameras.push_back(c);
     ref_truth.push_back(std::move(td));
   }
@@ -62,6 +64,10 @@ void evaluate_mvs(MvsResult& result, const MvsTruth& truth) {
   report.set_metric("depth.mean_mm", depth.mean);
   report.set_metric("depth.median_mm", depth.median);
   report.set_metric("depth.coverage", truth_pixels ? double(covered) / double(truth_pixels) : 0.0);
+  const ErrorSummary raw = summarize_errors(raw_errors);
+  report.set_metric("depth_raw.mean_mm", raw.mean);
+  report.set_metric("depth_raw.median_mm", raw.median);
+  report.set_metric("depth_raw.coverage", truth_pixels ? double(raw_covered) / double(truth_pixels) : 0.0);
   const ErrorSummary orient = summarize_errors(angles);
   std::size_t within = 0;
   for (double a : angles) within += a <= 10;

@@ -2,7 +2,8 @@
 // reconstruction of a synthetic capture (`hairfab capture` writes the truth
 // beside the photos: depth/NAME.exr, orientation/NAME.exr, strands.data),
 // written into the run's Report as metrics:
-//   depth.mean_mm depth.median_mm depth.coverage
+//   depth.mean_mm depth.median_mm depth.coverage (the fused depth maps)
+//   depth_raw.mean_mm depth_raw.median_mm depth_raw.coverage (before fusion)
 //   points.mean_mm points.median_mm points.p90_mm
 //   completeness.2mm completeness.5mm
 //   direction.mean_deg direction.median_deg

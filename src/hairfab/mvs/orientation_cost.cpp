@@ -1,9 +1,11 @@
 #include "hairfab/mvs/orientation_cost.h"
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <string>
 
+#include "hairfab/orient/orientation_field.h"
 #include "hairfab/util/error.h"
 #include "hairfab/util/parallel.h"
 
@@ -38,18 +40,18 @@ void require_pinhole(const Camera& c, const char* what) {
 }  // namespace
 
 Image complex_orientation(const Image& field) {
-  if (field.channels < 2) throw InvalidArgument("orientation", "needs (angle, confidence[, valid]) channels");
+  if (field.channels != 3) throw InvalidArgument("orientation", "needs (angle, confidence, valid) channels");
+  for (std::size_t i = 0; i < field.data.size(); ++i)
+    if (!std::isfinite(field.data[i]))
+      throw InvalidData("orientation field: non-finite value at pixel (" + std::to_string(i / 3 % field.width) +
+                        ", " + std::to_string(i / 3 / field.width) + ")");
+  // orient/'s O = c exp(2 i theta) (0 where not valid), plus the valid channel.
+  const Image o = orientation_complex(field);
   Image out(field.width, field.height, 3);
   for (std::size_t i = 0; i < std::size_t(field.width) * field.height; ++i) {
-    const float* f = &field.data[i * field.channels];
-    const float valid = field.channels >= 3 ? f[2] : 1.f;
-    if (!std::isfinite(f[0]) || !std::isfinite(f[1]) || !std::isfinite(valid))
-      throw InvalidData("orientation field: non-finite value at pixel (" + std::to_string(i % field.width) + ", " +
-                        std::to_string(i / field.width) + ")");
-    const float c = valid > 0.5f ? std::clamp(f[1], 0.f, 1.f) : 0.f;
-    out.data[i * 3 + 0] = c * std::cos(2 * f[0]);
-    out.data[i * 3 + 1] = c * std::sin(2 * f[0]);
-    out.data[i * 3 + 2] = valid > 0.5f ? 1.f : 0.f;
+    out.data[i * 3 + 0] = std::clamp(o.data[i * 2], -1.f, 1.f);
+    out.data[i * 3 + 1] = std::clamp(o.data[i * 2 + 1], -1.f, 1.f);
+    out.data[i * 3 + 2] = field.data[i * 3 + 2] > 0.5f ? 1.f : 0.f;
   }
   return out;
 }

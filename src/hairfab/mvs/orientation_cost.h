@@ -51,8 +51,10 @@ struct OrientationView {
   Image field;    // 3 channels: c cos 2 theta, c sin 2 theta, valid (see complex_orientation)
 };
 
-// (angle, confidence, valid) -> (c cos 2 theta, c sin 2 theta, valid): the
-// complex orientation O, which (unlike the angle) may be interpolated.
+// (angle, confidence, valid) -> (c cos 2 theta, c sin 2 theta, valid): orient/'s
+// complex orientation O (orientation_complex), which unlike the angle may be
+// interpolated, with the valid channel that renormalises samples at the
+// mask's border. Throws InvalidData naming a non-finite pixel.
 Image complex_orientation(const Image& angle_confidence_valid);
 
 // A cost volume over one image grid, label-major: cost[l] is a width x height

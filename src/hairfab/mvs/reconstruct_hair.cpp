@@ -341,6 +341,13 @@ MvsResult reconstruct_hair(const MvsInput& in, const MvsOptions& options, const 
   for (std::size_t i = 0; i < n; ++i)
     fv[i] = {result.scene.views[i].camera, pyramids[i].levels[0].field, result.depths[i], result.costs[i]};
   result.points = fuse_depth_maps(fv, options.fusion, &result.fusion);
+  // The depth maps keep what fusion kept (COLMAP's geometric filtering of
+  // its depth maps, in spirit); the raw ones stay for evaluation.
+  result.raw_depths = result.depths;
+  for (std::size_t i = 0; i < n; ++i)
+    if (!result.depths[i].empty()) std::fill(result.depths[i].data.begin(), result.depths[i].data.end(), 0.f);
+  for (const HairPoint& p : result.points)
+    result.depths[p.view].data[p.pixel] = result.raw_depths[p.view].data[p.pixel];
   report.add_stage("fusion", timer.seconds());
   report.set_counter("points", std::int64_t(result.points.size()));
   report.set_counter("points.conflicting", std::int64_t(result.fusion.conflicting));

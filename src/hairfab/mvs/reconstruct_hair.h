@@ -106,7 +106,8 @@ struct MvsGroupResult {
 struct MvsResult {
   Scene scene;                        // the cameras at working size
   std::vector<Image> orientations;    // level 0 per view: (angle, confidence, valid)
-  std::vector<Image> depths;          // per view: camera z (0 = none); empty for non-references
+  std::vector<Image> depths;          // per view: camera z of the fused points (0 = none); empty for non-references
+  std::vector<Image> raw_depths;      // per view: the partial depth map before fusion's consistency check
   std::vector<Image> costs;           // per view: matching cost at the depth, or empty
   std::vector<MvsGroupResult> groups;
   std::vector<HairPoint> points;

@@ -65,8 +65,13 @@ TEST(ReconstructHair, OracleRunOnTPose32FindsEightGroupsAndAccuratePoints) {
   // The fused (cross-checked) points lie on the hair; the raw depth maps
   // are much worse (docs/mvs.md).
   EXPECT_LT(points_median, 4.0);  // 1.5 mm pixels at this size; 0.9 mm at 648x432 (docs/mvs.md)
-  EXPECT_LT(depth_median, 60.0);
-  EXPECT_GT(r.report.metric("depth.coverage"), 0.9);
+  EXPECT_LT(r.report.metric("depth_raw.median_mm"), 60.0);
+  EXPECT_GT(r.report.metric("depth_raw.coverage"), 0.9);
+  // Fusion's consistency check keeps the depths two references agree on:
+  // fewer, better ones.
+  EXPECT_LT(depth_median, r.report.metric("depth_raw.median_mm"));
+  EXPECT_LT(r.report.metric("depth.coverage"), r.report.metric("depth_raw.coverage"));
+  EXPECT_GT(r.report.metric("depth.coverage"), 0.05);
   EXPECT_DOUBLE_EQ(r.report.metric("orientation.within_10deg"), 1.0);  // the oracle's own fields
 }
 
