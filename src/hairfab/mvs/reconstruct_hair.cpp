@@ -206,7 +206,11 @@ MvsResult reconstruct_hair(const MvsInput& in, const MvsOptions& options, const 
 
   // 1. Orientation pyramids.
   Timer timer;
-  const int levels = options.orientation.levels;
+  // The NCC baseline uses orientations only in fusion, which reads level 0:
+  // the coarser levels would be computed for nothing.
+  OrientationFieldOptions orientation = options.orientation;
+  if (options.method == MvsMethod::kNcc) orientation.levels = 1;
+  const int levels = orientation.levels;
   std::vector<ViewPyramid> pyramids(n);
   result.orientations.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
@@ -216,7 +220,7 @@ MvsResult reconstruct_hair(const MvsInput& in, const MvsOptions& options, const 
       const Image& o = in.orientations[i];
       fields = given_pyramid(o.width == c.width ? o : resize_area(o, c.width, c.height), levels);
     } else {
-      fields = orientation_pyramid(greys[i], &masks[i], options.orientation);
+      fields = orientation_pyramid(greys[i], &masks[i], orientation);
     }
     // Outside the (working) mask nothing is valid.
     for (std::size_t k = 0; k < fields[0].data.size() / 3; ++k)
