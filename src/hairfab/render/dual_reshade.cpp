@@ -60,6 +60,7 @@ void DualReshader::check_same_geometry(const HairRenderOptions& material) const 
   if (material.seed != g.seed) differs("seed");
   if (material.flash_strength != g.flash_strength) differs("flash_strength");
   if (material.flash_elevation_deg != g.flash_elevation_deg) differs("flash_elevation_deg");
+  if (material.flash_azimuth_deg != g.flash_azimuth_deg) differs("flash_azimuth_deg");
   if (material.sun_direction.has_value() != g.sun_direction.has_value() ||
       (g.sun_direction && *material.sun_direction != *g.sun_direction))
     differs("sun_direction");

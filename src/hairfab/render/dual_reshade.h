@@ -24,7 +24,8 @@
 // background, exposure, and environment and max_bounces (not used by the
 // dual integrator). What must equal the construction's (InvalidArgument
 // otherwise): samples_per_pixel, seed (the rays and random numbers), and the
-// lights: flash_strength, flash_elevation_deg, sun_direction, sun_strength.
+// lights: flash_strength, flash_elevation_deg, flash_azimuth_deg,
+// sun_direction, sun_strength.
 // The scene and camera are fixed at construction (not referenced later).
 #pragma once
 

@@ -16,8 +16,10 @@ HairLights place_hair_lights(const HairScene& scene, const Camera& camera,
   if (options.flash_strength > 0.f) {
     const float d = std::max((centre - eye).norm(), 1e-12f);
     const Eigen::Vector3f up = -camera.rotation.row(1).transpose().cast<float>();
+    const Eigen::Vector3f right = camera.rotation.row(0).transpose().cast<float>();
     const float tilt = options.flash_elevation_deg * float(M_PI) / 180.f;
-    const Eigen::Vector3f position = eye + d * std::tan(tilt) * up;
+    const float pan = options.flash_azimuth_deg * float(M_PI) / 180.f;
+    const Eigen::Vector3f position = eye + d * (std::tan(tilt) * up + std::tan(pan) * right);
     const float dist = (centre - position).norm();
     // Irradiance I / dist^2 = pi x strength at the centre.
     lights.flash = HairLights::Point{position, float(M_PI) * options.flash_strength * dist * dist};

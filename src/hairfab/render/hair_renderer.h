@@ -42,6 +42,11 @@ struct EnumNames<HairIntegrator> {
       {{HairIntegrator::kDual, "dual"}, {HairIntegrator::kPath, "path"}}};
 };
 
+// Bump whenever a change alters the pixels render_hair gives for the same
+// input and options: stored appearance databases (appearance/) record it and
+// refuse to be matched against a renderer that would draw them differently.
+inline constexpr int kHairRendererVersion = 1;
+
 struct HairRenderOptions {
   // Bonneel et al. 2009 render with Marschner et al.'s model (sec. 3.1).
   HairScatteringModel model = HairScatteringModel::kMarschner;
@@ -57,6 +62,9 @@ struct HairRenderOptions {
   // facing it there has radiance 1 (so 1 is "well exposed"); 0 = no flash.
   float flash_strength = 1.f;
   float flash_elevation_deg = 15.f;
+  // The same along the image's right (an off-axis flash, or a light moved
+  // sideways: the appearance database's light jitter, Bonneel sec. 4.2).
+  float flash_azimuth_deg = 0.f;
   // Optional directional light: direction from the scene towards the light
   // (world), and the radiance of a white diffuse surface facing it.
   std::optional<Eigen::Vector3f> sun_direction;
@@ -98,6 +106,14 @@ struct HairRenderOptions {
        .help = "Flash angle above the lens seen from the subject (negative: below)",
        .ref = "Bonneel et al. 2009 sec. 4.2",
        .flag = "flash-elevation"});
+    v("flash_azimuth_deg", s.flash_azimuth_deg,
+      {.min = -90,
+       .max = 90,
+       .min_exclusive = true,
+       .max_exclusive = true,
+       .unit = "deg",
+       .help = "Flash angle to the right of the lens seen from the subject (negative: left)",
+       .ref = "ours: the light jitter of Bonneel et al. 2009 sec. 4.2 in both directions"});
     v("sun_direction", s.sun_direction,
       {.help = "direction towards a directional light (non-zero); auto: no such light"});
     v("sun_strength", s.sun_strength,
