@@ -4,6 +4,8 @@ set(self_intersection_bench_layers hairfab::geometry hairfab::strands)
 set(stylize_bench_layers hairfab::stylize)
 # The orientation filter bank (Luo et al. 2012 sec. 2) needs only its layer.
 set(orient_bench_layers hairfab::orient)
+# Bonneel et al. 2009's feature, EMD and search, with cv::EMD as the baseline.
+set(appearance_bench_layers hairfab::appearance ${OpenCV_LIBS})
 
 file(GLOB bench_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp")
 foreach(src ${bench_sources})
@@ -18,6 +20,7 @@ foreach(src ${bench_sources})
   target_compile_definitions(${name} PRIVATE HAIRFAB_SHARED_DATA="${HAIRFAB_SHARED_DATA}")
   hairfab_target_defaults(${name})
 endforeach()
+target_include_directories(appearance_bench SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 
 # The comparison table of docs/printable.md (not a Google Benchmark program).
 add_executable(printable_table printable_table.cpp)
