@@ -35,3 +35,8 @@ target_link_libraries(stylize_table PRIVATE hairfab::io hairfab::printable hairf
 target_compile_definitions(stylize_table PRIVATE HAIRFAB_SHARED_DATA="${HAIRFAB_SHARED_DATA}")
 target_include_directories(stylize_table PRIVATE "${PROJECT_SOURCE_DIR}/src")
 hairfab_target_defaults(stylize_table)
+
+# The evaluation table of docs/appearance.md (not a Google Benchmark program).
+add_executable(appearance_table appearance_table.cpp)
+target_link_libraries(appearance_table PRIVATE hairfab::io hairfab::appearance nlohmann_json::nlohmann_json)
+hairfab_target_defaults(appearance_table)

@@ -4,12 +4,12 @@
 # position independent (cmake/HairfabLayer.cmake).
 pybind11_add_module(hairfab_python MODULE NO_EXTRAS
   module.cpp convert.cpp core_types.cpp io_functions.cpp strand_functions.cpp pipelines.cpp
-  render_functions.cpp)
+  render_functions.cpp appearance_functions.cpp)
 set_target_properties(hairfab_python PROPERTIES
   OUTPUT_NAME hairfab
   LIBRARY_OUTPUT_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}")
 target_link_libraries(hairfab_python PRIVATE hairfab::io hairfab::strands hairfab::geometry hairfab::printable
-                      hairfab::render hairfab::stylize hairfab::mvs)
+                      hairfab::render hairfab::stylize hairfab::mvs hairfab::appearance)
 target_compile_definitions(hairfab_python PRIVATE HAIRFAB_VERSION="${PROJECT_VERSION}")
 hairfab_target_defaults(hairfab_python)
 

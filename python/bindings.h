@@ -157,5 +157,6 @@ void bind_io(py::module_& m);
 void bind_strands(py::module_& m);
 void bind_pipelines(py::module_& m);
 void bind_render(py::module_& m);
+void bind_appearance(py::module_& m);
 
 }  // namespace hairfab::python

@@ -43,6 +43,7 @@ hairfab.Error and its subclasses InvalidArgument (ValueError), IoError (OSError)
   bind_strands(m);
   bind_pipelines(m);
   bind_render(m);
+  bind_appearance(m);
 
   m.def(
       "options", [](const std::string& function) { return list_options(function); }, py::arg("function"),

@@ -1,7 +1,7 @@
 file(GLOB cli_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
 add_executable(hairfab ${cli_sources})
 target_link_libraries(hairfab PRIVATE hairfab::io hairfab::strands hairfab::geometry hairfab::printable hairfab::render
-                      hairfab::stylize hairfab::mvs
+                      hairfab::stylize hairfab::mvs hairfab::appearance
                       CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(hairfab PRIVATE HAIRFAB_VERSION="${PROJECT_VERSION}")
 hairfab_target_defaults(hairfab)
@@ -19,6 +19,9 @@ if(HAIRFAB_BUILD_TESTS)
   add_test(NAME mvs_cli COMMAND bash ${PROJECT_SOURCE_DIR}/tests/mvs_cli_test.sh
            $<TARGET_FILE:hairfab> ${HAIRFAB_SHARED_DATA})
   set_tests_properties(mvs_cli PROPERTIES TIMEOUT 600)
+  add_test(NAME appearance_cli COMMAND bash ${PROJECT_SOURCE_DIR}/tests/appearance_cli_test.sh
+           $<TARGET_FILE:hairfab> ${HAIRFAB_SHARED_DATA})
+  set_tests_properties(appearance_cli PROPERTIES TIMEOUT 600)
   # A textured tpose32 capture calibrated by COLMAP's SfM (skips without colmap).
   add_test(NAME colmap_sfm COMMAND bash ${PROJECT_SOURCE_DIR}/tests/colmap_sfm_test.sh
            $<TARGET_FILE:hairfab> ${HAIRFAB_SHARED_DATA})

@@ -59,6 +59,7 @@ Command make_stylize_command();
 Command make_stylize_image_command();
 Command make_orient_command();
 Command make_mvs_command();
+Command make_appearance_command();
 
 // Shared flag helpers ------------------------------------------------------
 

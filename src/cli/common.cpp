@@ -17,7 +17,8 @@ std::vector<Command> all_commands() {
           make_tubify_command(),    make_check_command(),      make_printable_command(),
           make_compare_command(),   make_generate_command(),   make_render_command(),
           make_capture_command(),   make_stylize_command(),
-          make_stylize_image_command(), make_orient_command(), make_mvs_command(), make_demo_command()};
+          make_stylize_image_command(), make_orient_command(), make_mvs_command(), make_appearance_command(),
+          make_demo_command()};
 }
 
 std::optional<io::StrandFormat> strand_format_flag(const std::string& value,

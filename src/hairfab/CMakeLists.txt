@@ -45,7 +45,7 @@ target_include_directories(hairfab_mvs SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 # OpenCV is private, for the photo side; the tests check cv::EMD and
 # cv::erode against ours.
 hairfab_add_layer(appearance PUBLIC_DEPS hairfab::render hairfab::strands hairfab::core hairfab::util
-                  PRIVATE_DEPS ${OpenCV_LIBS} TEST_DEPS ${OpenCV_LIBS})
+                  PRIVATE_DEPS hairfab::io ${OpenCV_LIBS} TEST_DEPS ${OpenCV_LIBS})
 target_include_directories(hairfab_appearance SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 if(TARGET appearance_test)
   target_include_directories(appearance_test SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

@@ -479,3 +479,39 @@ def test_mvs_reconstructs_oriented_points_and_grows_strands(tmp_path, hairstyle,
     with pytest.raises(hairfab.InvalidArgument):
         hairfab.mvs(cap, method="sgm")
     assert "depth.labels" in [o["path"] for o in hairfab.options("mvs")]
+
+
+def test_appearance_database_estimate_and_feature(tmp_path, head):
+    hair = hairfab.generate(style="straight", count=400, points_per_strand=12, seed=3)
+    db = tmp_path / "db.hfdb"
+    small = dict(samples=12, configurations=3, width=64, height=48, samples_per_pixel=1,
+                 feature={"clusters": 12, "min_pixels": 100})
+    report = hairfab.build_appearance_db(hair, db, head=head, name="straight", **small)
+    assert dict(report["counters"])["samples"] == 12
+    d = hairfab.read_appearance_db(db)
+    assert d["complete"] and d["params"].shape == (12, 6) and d["hairstyle"]["name"] == "straight"
+    assert d["params"][:, 2:5].min() >= 2 and d["params"][:, 2:5].max() <= 20  # sec. 4.2 lobes
+    # A database feature against itself, and against another sample.
+    f0, f1 = d["features"][0], d["features"][1]
+    assert hairfab.earth_movers_distance(f0, f0) == 0
+    assert hairfab.earth_movers_distance(f0, f1) == pytest.approx(hairfab.earth_movers_distance(f1, f0))
+    assert abs(f0["weights"].sum() - 1) < 1e-4
+    # The feature of an image of two flat colours: two clusters.
+    img = np.zeros((40, 40, 3), np.float32)
+    img[:, :20] = (0.4, 0.2, 0.1)
+    img[:, 20:] = (0.05, 0.05, 0.05)
+    sig = hairfab.color_signature(img, np.ones((40, 40), np.float32), clusters=8, min_pixels=10)
+    assert len(sig["weights"]) == 2 and sig["colors"].shape == (2, 3)
+    # Estimate a photo of the database's size: the dict of the CLI's JSON.
+    photo = np.full((48, 64, 3), 0.1, np.float32)
+    photo[10:40, 12:52] = (0.5, 0.3, 0.15)
+    mask = np.zeros((48, 64), np.float32)
+    mask[10:40, 12:52] = 1
+    est = hairfab.estimate_appearance(photo, [str(db)], mask=mask, top_k=3, photo={"min_mask_pixels": 100})
+    assert est["hairstyle"] == "straight" and len(est["top_k"]) == 3
+    assert est["top_k"][0]["distance"] <= est["top_k"][1]["distance"]
+    assert "--melanin" in est["render_command"]
+    with pytest.raises(hairfab.InvalidArgument):
+        hairfab.estimate_appearance(photo, [str(db)], mask=mask[:20])
+    with pytest.raises(hairfab.InvalidArgument):
+        hairfab.build_appearance_db(hair, tmp_path / "x.hfdb", samples=0)
