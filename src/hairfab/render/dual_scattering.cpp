@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
+#include <mutex>
 #include <optional>
 #include <vector>
 
@@ -40,47 +42,76 @@ struct HalfMoments {
   double weight = 0, sum_theta_h = 0, sum_theta_h2 = 0;
 };
 
-// eval_at(h, wo, wi) evaluates the model at offset h. The quadrature: the
-// outgoing sphere on a (theta, phi) midpoint grid, light azimuths and
-// offsets h averaged.
-template <class EvalAt>
-DualScatteringTables measure_tables(const EvalAt& eval_at, const std::vector<float>& offsets,
-                                    int light_azimuths) {
-  constexpr int kThetaSteps = 48, kPhiSteps = 64;
-  DualScatteringTables t;
-  const float d_theta = kPi / kThetaSteps, d_phi = 2.f * kPi / kPhiSteps;
-  std::vector<float> cos_o(kThetaSteps), theta_o(kThetaSteps);
-  for (int i = 0; i < kThetaSteps; ++i) {
-    theta_o[i] = -0.5f * kPi + (float(i) + 0.5f) * d_theta;
-    cos_o[i] = std::cos(theta_o[i]);
+// The quadrature of the tables: the outgoing sphere on a (theta, phi)
+// midpoint grid, light azimuths and offsets h averaged. Pair (bin, h, a, i,
+// j) has the index ((bin * |offsets| + h) * light_azimuths + a) * kThetaSteps
+// * kPhiSteps + i * kPhiSteps + j.
+constexpr int kThetaSteps = 48, kPhiSteps = 64;
+
+struct QuadratureGrid {
+  float d_theta = kPi / kThetaSteps, d_phi = 2.f * kPi / kPhiSteps;
+  std::vector<float> cos_o = std::vector<float>(kThetaSteps),
+                     theta_o = std::vector<float>(kThetaSteps);
+  QuadratureGrid() {
+    for (int i = 0; i < kThetaSteps; ++i) {
+      theta_o[i] = -0.5f * kPi + (float(i) + 0.5f) * d_theta;
+      cos_o[i] = std::cos(theta_o[i]);
+    }
   }
-  const float samples = float(offsets.size()) * float(light_azimuths);
-  parallel_for(0, std::size_t(DualScatteringTables::kThetaBins), [&](std::size_t bin) {
-    const float theta_l = DualScatteringTables::bin_center(int(bin));
-    HalfMoments front, back;
+  // Calls f(pair, h, w, wl, i, relative) for every pair of one light bin.
+  template <class F>
+  void for_each_pair(int bin, const std::vector<float>& offsets, int light_azimuths,
+                     const F& f) const {
+    const float theta_l = DualScatteringTables::bin_center(bin);
+    std::size_t pair = std::size_t(bin) * offsets.size() * std::size_t(light_azimuths) *
+                       kThetaSteps * kPhiSteps;
     for (float h : offsets)
       for (int a = 0; a < light_azimuths; ++a) {
         const float phi_l = (float(a) + 0.5f) * 2.f * kPi / float(light_azimuths);
         const Eigen::Vector3f wl = direction_from_angles(theta_l, phi_l);
         for (int i = 0; i < kThetaSteps; ++i)
-          for (int j = 0; j < kPhiSteps; ++j) {
+          for (int j = 0; j < kPhiSteps; ++j, ++pair) {
             const float relative = -kPi + (float(j) + 0.5f) * d_phi;
             const Eigen::Vector3f w = direction_from_angles(theta_o[i], phi_l + relative);
-            // Energy from wl scattered into dw: S(w, wl) cos(theta_w) dw with
-            // S = eval(w, wl) / cos(theta_l) (hair_bsdf.h folds cos(theta_i)).
-            const Rgb e = eval_at(h, w, wl) * (cos_o[i] * cos_o[i] * d_theta * d_phi /
-                                                std::cos(theta_l));
-            if (!e.allFinite()) continue;
-            // Forward: the half of the azimuths the light travels on into
-            // (relative azimuth about pi); backward: about 0.
-            HalfMoments& m = std::cos(relative) < 0.f ? front : back;
-            m.energy += e;
-            const double weight = luminance(e), theta_h = 0.5 * (theta_o[i] + theta_l);
-            m.weight += weight;
-            m.sum_theta_h += weight * theta_h;
-            m.sum_theta_h2 += weight * theta_h * theta_h;
+            f(pair, h, w, wl, i, relative);
           }
       }
+  }
+  static std::size_t pair_count(std::size_t offsets, int light_azimuths) {
+    return std::size_t(DualScatteringTables::kThetaBins) * offsets * std::size_t(light_azimuths) *
+           kThetaSteps * kPhiSteps;
+  }
+};
+
+// eval_at(pair, h, wo, wi) evaluates the model at offset h.
+template <class EvalAt>
+DualScatteringTables measure_tables(const EvalAt& eval_at, const std::vector<float>& offsets,
+                                    int light_azimuths) {
+  static const QuadratureGrid grid;
+  DualScatteringTables t;
+  const float samples = float(offsets.size()) * float(light_azimuths);
+  parallel_for(0, std::size_t(DualScatteringTables::kThetaBins), [&](std::size_t bin) {
+    const float theta_l = DualScatteringTables::bin_center(int(bin));
+    HalfMoments front, back;
+    grid.for_each_pair(int(bin), offsets, light_azimuths,
+                       [&](std::size_t pair, float h, const Eigen::Vector3f& w,
+                           const Eigen::Vector3f& wl, int i, float relative) {
+                         // Energy from wl scattered into dw: S(w, wl) cos(theta_w) dw with
+                         // S = eval(w, wl) / cos(theta_l) (hair_bsdf.h folds cos(theta_i)).
+                         const Rgb e = eval_at(pair, h, w, wl) *
+                                       (grid.cos_o[i] * grid.cos_o[i] * grid.d_theta *
+                                        grid.d_phi / std::cos(theta_l));
+                         if (!e.allFinite()) return;
+                         // Forward: the half of the azimuths the light travels on into
+                         // (relative azimuth about pi); backward: about 0.
+                         HalfMoments& m = std::cos(relative) < 0.f ? front : back;
+                         m.energy += e;
+                         const double weight = luminance(e),
+                                      theta_h = 0.5 * (grid.theta_o[i] + theta_l);
+                         m.weight += weight;
+                         m.sum_theta_h += weight * theta_h;
+                         m.sum_theta_h2 += weight * theta_h * theta_h;
+                       });
     const auto mean_std = [](const HalfMoments& m, float* mean, float* stddev) {
       if (!(m.weight > 0)) {
         *mean = 0.f, *stddev = 0.1f;
@@ -285,15 +316,91 @@ HairImage render(const HairScene& scene, const Camera& camera, const HairRenderO
 
 }  // namespace
 
+namespace {
+
+// The Marschner terms (marschner_bsdf.h) of every quadrature pair, for one
+// set of the options they depend on: an appearance database builds the
+// tables of thousands of materials that differ only in sigma_a and the lobe
+// widths, and then redoes only the sums (5x faster). Compact: the pairs'
+// terms back to back.
+class MarschnerQuadrature {
+ public:
+  explicit MarschnerQuadrature(const MarschnerBsdf& bsdf) : options_(bsdf.options()) {
+    static const QuadratureGrid grid;
+    const std::size_t n = QuadratureGrid::pair_count(1, kLightAzimuths);
+    theta_h_.resize(n), scale_.resize(n), ends_.resize(3 * n), first_.resize(n + 1);
+    // Per light bin in parallel, then the bins' terms concatenated.
+    std::vector<std::vector<MarschnerTerm>> per_bin(DualScatteringTables::kThetaBins);
+    parallel_for(0, per_bin.size(), [&](std::size_t bin) {
+      std::vector<MarschnerTerm>& out = per_bin[bin];
+      grid.for_each_pair(int(bin), {0.f}, kLightAzimuths,
+                         [&](std::size_t pair, float, const Eigen::Vector3f& w,
+                             const Eigen::Vector3f& wl, int, float) {
+                           MarschnerTerms t;
+                           bsdf.terms(w, wl, &t);
+                           theta_h_[pair] = t.theta_h, scale_[pair] = t.scale;
+                           for (int p = 0; p < 3; ++p) ends_[3 * pair + p] = t.end[p];
+                           first_[pair] = std::uint32_t(out.size());  // within the bin for now
+                           out.insert(out.end(), t.term, t.term + t.count);
+                         });
+    }, 1);
+    const std::size_t per = n / per_bin.size();
+    std::size_t offset = 0;
+    for (std::size_t bin = 0; bin < per_bin.size(); ++bin) {
+      for (std::size_t k = bin * per; k < (bin + 1) * per; ++k) first_[k] += std::uint32_t(offset);
+      terms_.insert(terms_.end(), per_bin[bin].begin(), per_bin[bin].end());
+      offset += per_bin[bin].size();
+    }
+    first_[n] = std::uint32_t(terms_.size());
+  }
+
+  static constexpr int kLightAzimuths = 2;
+  const MarschnerOptions& options() const { return options_; }
+
+  // The terms of pair i, for MarschnerBsdf::eval.
+  void terms(std::size_t i, MarschnerTerms* t) const {
+    t->theta_h = theta_h_[i];
+    t->scale = scale_[i];
+    t->count = int(first_[i + 1] - first_[i]);
+    for (int p = 0; p < 3; ++p) t->end[p] = ends_[3 * i + p];
+    std::copy(terms_.begin() + first_[i], terms_.begin() + first_[i + 1], t->term);
+  }
+
+ private:
+  MarschnerOptions options_;
+  std::vector<float> theta_h_, scale_;
+  std::vector<std::uint8_t> ends_;
+  std::vector<std::uint32_t> first_;
+  std::vector<MarschnerTerm> terms_;
+};
+
+// The quadrature of the last options asked for (about 20 MB), rebuilt when
+// an option it depends on changes.
+std::shared_ptr<const MarschnerQuadrature> marschner_quadrature(const MarschnerBsdf& bsdf) {
+  static std::mutex mutex;
+  static std::shared_ptr<const MarschnerQuadrature> cached;
+  std::lock_guard<std::mutex> lock(mutex);
+  if (!cached || !MarschnerBsdf::same_terms(cached->options(), bsdf.options()))
+    cached = std::make_shared<const MarschnerQuadrature>(bsdf);
+  return cached;
+}
+
+}  // namespace
+
 DualScatteringTables build_dual_scattering_tables(const MarschnerOptions& options) {
   options.validate();
   const MarschnerBsdf bsdf(options, 0.f);  // far-field: independent of h
+  const std::shared_ptr<const MarschnerQuadrature> quadrature = marschner_quadrature(bsdf);
   // Eccentricity makes eval depend on the azimuth phi_h: average 2 light
   // azimuths (major and minor axis directions and between; the quadrature's
   // outgoing azimuths cover the rest).
   return measure_tables(
-      [&](float, const Eigen::Vector3f& wo, const Eigen::Vector3f& wi) { return bsdf.eval(wo, wi); },
-      {0.f}, 2);
+      [&](std::size_t pair, float, const Eigen::Vector3f&, const Eigen::Vector3f&) {
+        MarschnerTerms t;
+        quadrature->terms(pair, &t);
+        return bsdf.eval(t);
+      },
+      {0.f}, MarschnerQuadrature::kLightAzimuths);
 }
 
 DualScatteringTables build_dual_scattering_tables(const ChiangOptions& options) {
@@ -307,7 +414,7 @@ DualScatteringTables build_dual_scattering_tables(const ChiangOptions& options) 
     bsdfs.emplace_back(options, offsets.back());
   }
   return measure_tables(
-      [&](float h, const Eigen::Vector3f& wo, const Eigen::Vector3f& wi) {
+      [&](std::size_t, float h, const Eigen::Vector3f& wo, const Eigen::Vector3f& wi) {
         const int i = std::clamp(int((h + 1.f) * 0.5f * kOffsets), 0, kOffsets - 1);
         return bsdfs[i].eval(wo, wi);
       },

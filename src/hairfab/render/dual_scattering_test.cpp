@@ -204,3 +204,31 @@ TEST(DualScattering, BadOptionsThrow) {
 
 }  // namespace
 }  // namespace hairfab
+
+namespace hairfab {
+namespace {
+
+// The tables of Marschner fibres reuse the quadrature's terms (built once
+// for the options other than sigma_a and the lobe widths): tables built
+// with the terms of another material are those of a fresh quadrature.
+TEST(DualScatteringTables, ReusedMarschnerQuadratureGivesFreshTables) {
+  MarschnerOptions a, b, other_eta;
+  b.sigma_a = Rgb(0.2f, 0.5f, 1.1f);
+  b.beta_r_deg = 3.f, b.beta_tt_deg = 17.f, b.beta_trt_deg = 9.f;
+  other_eta.eta = 1.6f;
+  build_dual_scattering_tables(a);
+  const DualScatteringTables reused = build_dual_scattering_tables(b);  // a's quadrature
+  build_dual_scattering_tables(other_eta);                             // rebuilt
+  const DualScatteringTables fresh = build_dual_scattering_tables(b);   // rebuilt for b
+  for (int i = 0; i < DualScatteringTables::kThetaBins; ++i) {
+    EXPECT_EQ(reused.a_f[i], fresh.a_f[i]);
+    EXPECT_EQ(reused.A_b[i], fresh.A_b[i]);
+    EXPECT_EQ(reused.sigma_b[i], fresh.sigma_b[i]);
+    EXPECT_EQ(reused.beta_f[i], fresh.beta_f[i]);
+  }
+  // Another index of refraction is another quadrature: different tables.
+  EXPECT_NE(build_dual_scattering_tables(other_eta).a_f[20], fresh.a_f[20]);
+}
+
+}  // namespace
+}  // namespace hairfab

@@ -45,7 +45,7 @@ struct EnumNames<HairIntegrator> {
 // Bump whenever a change alters the pixels render_hair gives for the same
 // input and options: stored appearance databases (appearance/) record it and
 // refuse to be matched against a renderer that would draw them differently.
-inline constexpr int kHairRendererVersion = 1;
+inline constexpr int kHairRendererVersion = 2;
 
 struct HairRenderOptions {
   // Bonneel et al. 2009 render with Marschner et al.'s model (sec. 3.1).

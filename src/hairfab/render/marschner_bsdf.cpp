@@ -95,16 +95,23 @@ float fresnel(float eta_perp, float eta_par, float sin_gamma) {
 // the internal reflectance (indices 1/eta', 1/eta'') and T the transmittance
 // of one internal chord, exp(-sigma_a' 2 cos(gamma_t)), sigma_a' = sigma_a /
 // cos(theta_t) (eq. 8 with the chord length, see the header).
-Rgb attenuation(int p, float h, const Refraction& r, const Rgb& sigma_a_prime) {
+// As a MarschnerTerm: weight = the Fresnel factors, kappa = 2 p cos(gamma_t) /
+// cos(theta_t) (the chord lengths over which sigma_a acts), so that
+// A(p, h) = weight exp(-kappa sigma_a).
+MarschnerTerm attenuation_term(int p, float h, const Refraction& r, float inv_cos_theta_t) {
   float f_external = fresnel(r.eta_perp, r.eta_par, h);
-  if (p == 0) return Rgb::Constant(f_external);
+  if (p == 0) return {f_external, 0.f};
   float sin_gamma_t = h / r.eta_perp;
   float cos_gamma_t = safe_sqrt(1.f - sin_gamma_t * sin_gamma_t);
   float f_internal = fresnel(1.f / r.eta_perp, 1.f / r.eta_par, sin_gamma_t);
   float through = (1.f - f_external) * (1.f - f_internal);
   if (p == 2) through *= f_internal;
-  Rgb transmittance = (-2.f * cos_gamma_t * static_cast<float>(p) * sigma_a_prime).array().exp();
-  return through * transmittance;
+  return {through, 2.f * cos_gamma_t * static_cast<float>(p) * inv_cos_theta_t};
+}
+
+Rgb absorb(const MarschnerTerm& t, const Rgb& sigma_a) {
+  if (t.kappa == 0.f) return Rgb::Constant(t.weight);
+  return t.weight * (-t.kappa * sigma_a).array().exp();
 }
 
 // The cubic approximation of the exit azimuth (Marschner eq. 10):
@@ -149,14 +156,23 @@ int depressed_cubic_roots(double P, double Q, float roots[3]) {
 
 // N_p(p, phi) without the caustic treatment (Marschner eq. 4):
 //   sum over the roots gamma_i of phi(p, gamma_i) = phi (mod 2 pi) of
-//   A(p, h) / |2 dphi/dh|.
+//   A(p, h) / |2 dphi/dh|,
+// appended to `out` as terms (A's Fresnel factors over |2 dphi/dh|, its kappa).
 // phi in [0, pi] (N_p is even in phi).
-Rgb azimuthal_roots(int p, float phi, const Refraction& r, const Rgb& sigma_a_prime) {
+void azimuthal_roots(int p, float phi, const Refraction& r, float inv_cos_theta_t,
+                     MarschnerTerms& out) {
+  const auto push = [&](MarschnerTerm t) {
+    if (out.count == MarschnerTerms::kMaxTerms)
+      throw InternalError("Marschner: more azimuthal roots than MarschnerTerms holds");
+    out.term[out.count++] = t;
+  };
   if (p == 0) {
     // The cubic is exact for R: phi = -2 gamma_i, |2 dphi/dh| = 4 / cos(gamma_i).
     float gamma = -0.5f * phi;
-    return attenuation(0, std::sin(gamma), r, sigma_a_prime) *
-           (0.25f * std::max(std::cos(gamma), 0.f));
+    MarschnerTerm t = attenuation_term(0, std::sin(gamma), r, inv_cos_theta_t);
+    t.weight *= 0.25f * std::max(std::cos(gamma), 0.f);
+    push(t);
+    return;
   }
   ExitCubic cubic = exit_cubic(p, r.eta_perp);
   // Largest |deflection| over gamma in [-pi/2, pi/2]: targets beyond it have
@@ -166,7 +182,6 @@ Rgb azimuthal_roots(int p, float phi, const Refraction& r, const Rgb& sigma_a_pr
       std::max(std::abs(cubic.deflection(gamma_max)), std::abs(cubic.deflection(0.5f * kPi))) +
       1e-6f;
   float base = wrap_pi(phi - p * kPi);
-  Rgb sum = Rgb::Zero();
   for (float offset : {0.f, -2.f * kPi, 2.f * kPi}) {
     float target = base + offset;  // deflection wanted: c1 g - c3 g^3 = target
     if (std::abs(target) > reach) continue;
@@ -176,10 +191,11 @@ Rgb azimuthal_roots(int p, float phi, const Refraction& r, const Rgb& sigma_a_pr
     for (int i = 0; i < n; ++i) {
       float h = std::sin(roots[i]);
       float dphi_dh = std::max(std::abs(cubic.dphi_dh(roots[i])), kMinDphiDh);
-      sum += attenuation(p, h, r, sigma_a_prime) / (2.f * dphi_dh);
+      MarschnerTerm t = attenuation_term(p, h, r, inv_cos_theta_t);
+      t.weight /= 2.f * dphi_dh;
+      push(t);
     }
   }
-  return sum;
 }
 
 // Truncated Gaussian mass on [-pi/2, pi/2] of N(mean, stddev); symmetric in
@@ -330,11 +346,8 @@ MarschnerBsdf::MarschnerBsdf(const MarschnerOptions& options, float /*h: unused*
   eta_star_2_ = 2.f * (options_.eta - 1.f) / a2 - options_.eta + 2.f;
 }
 
-// One term M_p(theta_h) N_p(eta'(theta_d), phi) / cos^2(theta_d) of eq. 3.
-Rgb MarschnerBsdf::lobe_term(int p, const Angles& a) const {
-  float m = gaussian(width_[p], a.theta_h - shift_[p]);  // M_p, eq. 5
-  if (options_.unit_longitudinal) m *= 0.5f;  // a unit density in theta_i (see the header)
-  if (m == 0.f) return Rgb::Zero();
+// The terms of N_p(eta'(theta_d), phi) of eq. 3 for lobe p, appended to out.
+void MarschnerBsdf::lobe_terms(int p, const Angles& a, MarschnerTerms& out) const {
   const float eta = options_.eta;
   // Eccentricity (section 4.3), TRT only: eta*(phi_h) = ((eta*_1 + eta*_2) +
   // cos(2 phi_h) (eta*_1 - eta*_2)) / 2, phi_h measured from the local z axis
@@ -346,8 +359,9 @@ Rgb MarschnerBsdf::lobe_term(int p, const Angles& a) const {
   Refraction r = bravais(eta_2d, a.sin_theta_d, a.cos_theta_d);
   // sigma_a' = sigma_a / cos(theta_t), sin(theta_t) = sin(theta_d) / eta.
   float cos_theta_t = safe_sqrt(1.f - a.sin_theta_d * a.sin_theta_d / (eta * eta));
-  Rgb sigma_a_prime = options_.sigma_a / std::max(cos_theta_t, 1e-4f);
-  Rgb n = azimuthal_roots(p, a.phi, r, sigma_a_prime);
+  const float inv_cos_theta_t = 1.f / std::max(cos_theta_t, 1e-4f);
+  const int first = out.count;
+  azimuthal_roots(p, a.phi, r, inv_cos_theta_t, out);
   if (p == 2) {
     // The TRT caustic (section 4.3, the algorithm of section 5). For
     // eta' < 2 the cubic has dphi/dh = 0 at gamma_c = sqrt(c1 / (3 c3)): its
@@ -373,25 +387,63 @@ Rgb MarschnerBsdf::lobe_term(int p, const Angles& a) const {
     float x_minus = wrap_pi(a.phi - phi_c);
     float x_plus = wrap_pi(a.phi + phi_c);
     float w2 = 2.f * caustic_width_ * caustic_width_;
-    float notch_minus = 1.f - t * std::exp(-x_minus * x_minus / w2);
-    float notch_plus = 1.f - t * std::exp(-x_plus * x_plus / w2);
+    float notch = (1.f - t * std::exp(-x_minus * x_minus / w2)) *
+                  (1.f - t * std::exp(-x_plus * x_plus / w2));
     float glint = t * options_.caustic_power * delta_h *
                   (gaussian(caustic_width_, x_minus) + gaussian(caustic_width_, x_plus));
-    n = n * (notch_minus * notch_plus) + attenuation(2, h_c, r, sigma_a_prime) * glint;
+    for (int k = first; k < out.count; ++k) out.term[k].weight *= notch;
+    if (glint != 0.f) {
+      if (out.count == MarschnerTerms::kMaxTerms)
+        throw InternalError("Marschner: more azimuthal terms than MarschnerTerms holds");
+      MarschnerTerm g = attenuation_term(2, h_c, r, inv_cos_theta_t);
+      g.weight *= glint;
+      out.term[out.count++] = g;
+    }
   }
-  return m * n / (a.cos_theta_d * a.cos_theta_d);
+  out.end[p] = std::uint8_t(out.count);
+}
+
+void MarschnerBsdf::terms(const Eigen::Vector3f& wo, const Eigen::Vector3f& wi,
+                          MarschnerTerms* out) const {
+  const Angles a = make_angles<Angles>(wo, wi);
+  out->count = 0;
+  out->theta_h = a.theta_h;
+  // eval = S cos(theta_i), S = sum_p M_p N_p / cos^2(theta_d) (eq. 3).
+  out->scale = a.cos_theta_i / (a.cos_theta_d * a.cos_theta_d);
+  if (options_.unit_longitudinal) out->scale *= 0.5f;  // a unit density in theta_i (see the header)
+  for (int p = 0; p < 3; ++p) lobe_terms(p, a, *out);
+}
+
+Rgb MarschnerBsdf::eval_lobe_terms(int p, const MarschnerTerms& t) const {
+  float m = gaussian(width_[p], t.theta_h - shift_[p]);  // M_p, eq. 5
+  if (m == 0.f) return Rgb::Zero();
+  Rgb n = Rgb::Zero();
+  for (int k = p == 0 ? 0 : t.end[p - 1]; k < t.end[p]; ++k) n += absorb(t.term[k], options_.sigma_a);
+  return (t.scale * m) * n;
+}
+
+Rgb MarschnerBsdf::eval(const MarschnerTerms& t) const {
+  return eval_lobe_terms(0, t) + eval_lobe_terms(1, t) + eval_lobe_terms(2, t);
+}
+
+bool MarschnerBsdf::same_terms(const MarschnerOptions& a, const MarschnerOptions& b) {
+  return a.cuticle_angle_deg == b.cuticle_angle_deg && a.eta == b.eta &&
+         a.eccentricity == b.eccentricity && a.caustic_power == b.caustic_power &&
+         a.caustic_width_deg == b.caustic_width_deg && a.caustic_fade == b.caustic_fade &&
+         a.caustic_limit == b.caustic_limit && a.unit_longitudinal == b.unit_longitudinal;
 }
 
 Rgb MarschnerBsdf::eval(const Eigen::Vector3f& wo, const Eigen::Vector3f& wi) const {
-  Angles a = make_angles<Angles>(wo, wi);
-  Rgb s = lobe_term(0, a) + lobe_term(1, a) + lobe_term(2, a);
-  return s * a.cos_theta_i;
+  MarschnerTerms t;
+  terms(wo, wi, &t);
+  return eval(t);
 }
 
 Rgb MarschnerBsdf::eval_lobe(Lobe lobe, const Eigen::Vector3f& wo,
                              const Eigen::Vector3f& wi) const {
-  Angles a = make_angles<Angles>(wo, wi);
-  return lobe_term(static_cast<int>(lobe), a) * a.cos_theta_i;
+  MarschnerTerms t;
+  terms(wo, wi, &t);
+  return eval_lobe_terms(static_cast<int>(lobe), t);
 }
 
 // A cheap per-lobe weight: the mean over channels of A_p(h = 0) at
@@ -401,10 +453,12 @@ void MarschnerBsdf::lobe_probabilities(float sin_theta_o, float probabilities[3]
   Refraction r = bravais(options_.eta, sin_theta_o, cos_theta_o);
   float eta = options_.eta;
   float cos_theta_t = safe_sqrt(1.f - sin_theta_o * sin_theta_o / (eta * eta));
-  Rgb sigma_a_prime = options_.sigma_a / std::max(cos_theta_t, 1e-4f);
+  const float inv_cos_theta_t = 1.f / std::max(cos_theta_t, 1e-4f);
   float total = 0.f;
   for (int p = 0; p < 3; ++p) {
-    probabilities[p] = mean(attenuation(p, 0.f, r, sigma_a_prime)) + kLobeProbabilityFloor;
+    probabilities[p] =
+        mean(absorb(attenuation_term(p, 0.f, r, inv_cos_theta_t), options_.sigma_a)) +
+        kLobeProbabilityFloor;
     total += probabilities[p];
   }
   for (int p = 0; p < 3; ++p) probabilities[p] /= total;

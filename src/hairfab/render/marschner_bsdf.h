@@ -45,6 +45,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
 
 #include "hairfab/render/hair_bsdf.h"
 #include "hairfab/util/fields.h"
@@ -153,6 +154,29 @@ struct MarschnerOptions {
   void validate() const;
 };
 
+// eval(wo, wi) split into what the absorption and the lobe widths change and
+// what they do not (eq. 3-9): for one pair of directions, per channel,
+//   eval = scale * sum_p M_p(theta_h - alpha_p; beta_p) * sum_k weight_pk exp(-kappa_pk sigma_a)
+// with scale = cos(theta_i) / cos^2(theta_d) (halved with unit_longitudinal)
+// and one term per azimuthal root (A's Fresnel factors over |2 dphi/dh|,
+// kappa the chord lengths over cos(theta_t)) plus the TRT glint. eval()
+// itself goes through it; the dual scattering tables of many materials
+// (an appearance database, Bonneel et al. 2009 sec. 4.2) keep the terms of
+// their quadrature directions and redo only the sums.
+struct MarschnerTerm {
+  float weight = 0;
+  float kappa = 0;
+};
+struct MarschnerTerms {
+  // R has 1 root, TT and TRT at most 3 per 2 pi offset (3 offsets), plus the glint.
+  static constexpr int kMaxTerms = 20;
+  float theta_h = 0;
+  float scale = 0;
+  int count = 0;
+  std::uint8_t end[3] = {};  // lobe p's terms: [p ? end[p - 1] : 0, end[p])
+  MarschnerTerm term[kMaxTerms];
+};
+
 class MarschnerBsdf final : public HairBsdf {
  public:
   enum class Lobe { kR = 0, kTT = 1, kTRT = 2 };
@@ -174,9 +198,19 @@ class MarschnerBsdf final : public HairBsdf {
 
   const MarschnerOptions& options() const { return options_; }
 
+  // The terms of (wo, wi) (depend on every option but sigma_a and beta_*).
+  void terms(const Eigen::Vector3f& wo, const Eigen::Vector3f& wi, MarschnerTerms* out) const;
+  // eval(wo, wi) from the terms of (wo, wi) made by any MarschnerBsdf whose
+  // options are same_terms() as this one's: the same float operations as
+  // eval(wo, wi), so the same value.
+  Rgb eval(const MarschnerTerms& terms) const;
+  // Whether a and b differ at most in sigma_a and the lobe widths.
+  static bool same_terms(const MarschnerOptions& a, const MarschnerOptions& b);
+
  private:
   struct Angles;
-  Rgb lobe_term(int p, const Angles& a) const;
+  void lobe_terms(int p, const Angles& a, MarschnerTerms& out) const;
+  Rgb eval_lobe_terms(int p, const MarschnerTerms& terms) const;
   void lobe_probabilities(float sin_theta_o, float probabilities[3]) const;
 
   MarschnerOptions options_;
