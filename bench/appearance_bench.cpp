@@ -7,11 +7,15 @@
 // database's features spread: a generated hairstyle on the parametric head,
 // back view, flash, Marschner fibres with Bonneel's radius. The feature is
 // timed on one 640x480 dual-scattering render (mask by sec. 4.2's rule).
-// The database: 1,000 materials drawn as sec. 4.2 (m1_hat, m2_hat
-// ~ U[0, 1], lobe widths ~ U[2, 20] deg), each re-shaded (DualReshader) at
-// 80x60 in 5 views jittered by +-2.5 deg (view and flash), 5,000 features;
-// the queries are 16 other materials in other jittered views. Setting up
-// takes about a minute. Run with --benchmark_repetitions=5 for medians.
+// The database: 500 materials drawn as sec. 4.2 (m1_hat, m2_hat ~ U[0, 1],
+// lobe widths ~ U[2, 20] deg), each re-shaded (DualReshader) at 160x120 in
+// 10 views jittered by +-2.5 deg (camera and flash), 5,000 features; the
+// queries are 16 other materials in an 11th view. Clumps of 10 views per
+// material leave a query farther from its nearest neighbour than 5,000
+// distinct materials would, so the pruning here is if anything
+// pessimistic. Building the database (the materials' dual scattering
+// tables, mostly) takes about a minute on the idle machine. Run with
+// --benchmark_repetitions=5 for medians.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -35,16 +39,17 @@ namespace {
 
 using namespace hairfab;
 
-constexpr int kMaterials = 1000, kViews = 5, kQueries = 16;
+constexpr int kMaterials = 500, kViews = 10, kQueries = 16;
 
-struct Setup {
+constexpr int kDatabaseWidth = 160, kDatabaseHeight = 120;
+
+// The hairstyle and one 640x480 render of it.
+struct Scene {
   TriMesh head = ParametricHead{}.mesh(32);
   Strands hair;
   HairScene scene;
-  Image render;      // 640x480, linear RGB
+  Image render;  // linear RGB
   Image render_mask;
-  std::vector<ColorSignature> database;  // kMaterials * kViews
-  std::vector<ColorSignature> queries;
 
   static Strands make_hair() {
     HairstyleOptions o;
@@ -57,67 +62,89 @@ struct Setup {
     o.radius = bonneel_fibre_radius(s);
     return o;
   }
+  // The back view (-z) turned by yaw about +y and pitch about +x.
   Camera camera(int width, int height, double yaw_deg, double pitch_deg) const {
     const auto [lo, hi] = scene.bounds();
     const double yaw = yaw_deg * M_PI / 180, pitch = pitch_deg * M_PI / 180;
-    // The back view (-z) turned by yaw about +y and pitch about +x.
     const Eigen::Vector3d direction(-std::sin(yaw) * std::cos(pitch), std::sin(pitch),
                                     -std::cos(yaw) * std::cos(pitch));
     return frame_box(lo.cast<double>(), hi.cast<double>(), direction, width, height);
   }
-  // Sec. 4.2's sampling of the fibre material.
-  static HairRenderOptions material(Rng& rng, const HairRenderOptions& geometry) {
-    HairRenderOptions o = geometry;
-    const float m1 = bonneel_melanin_from_hat(float(1 - rng.uniform()));
-    const float m2 = bonneel_melanin_from_hat(float(1 - rng.uniform()));
-    o.marschner.sigma_a = bonneel_absorption(m1, m2);
-    o.marschner.beta_r_deg = float(rng.uniform(2, 20));
-    o.marschner.beta_tt_deg = float(rng.uniform(2, 20));
-    o.marschner.beta_trt_deg = float(rng.uniform(2, 20));
-    return o;
-  }
 
-  Setup() : hair(make_hair()), scene(hair, &head, scene_options(hair)) {
+  Scene() : hair(make_hair()), scene(hair, &head, scene_options(hair)) {
     set_log_level(LogLevel::kWarning);
     render = render_hair(scene, camera(640, 480, 0, 0)).color;
     render_mask = blue_background_mask(render);
+  }
+};
 
+const Scene& scene() {
+  static const Scene s;
+  return s;
+}
+
+// Sec. 4.2's sampling of the fibre material.
+HairRenderOptions random_material(Rng& rng) {
+  HairRenderOptions o;
+  const float m1 = bonneel_melanin_from_hat(float(1 - rng.uniform()));
+  const float m2 = bonneel_melanin_from_hat(float(1 - rng.uniform()));
+  o.marschner.sigma_a = bonneel_absorption(m1, m2);
+  o.marschner.beta_r_deg = float(rng.uniform(2, 20));
+  o.marschner.beta_tt_deg = float(rng.uniform(2, 20));
+  o.marschner.beta_trt_deg = float(rng.uniform(2, 20));
+  return o;
+}
+
+// The database and the queries: features of re-shaded renders.
+struct Database {
+  std::vector<ColorSignature> signatures;  // material m, view v at m * kViews + v
+  std::vector<ColorSignature> queries;
+
+  Database() {
+    const Scene& s = scene();
     Rng rng(2009);
-    std::vector<HairRenderOptions> views;
+    std::vector<HairRenderOptions> views;  // the last one: the queries'
     std::vector<DualReshader> reshaders;
-    for (int v = 0; v < kViews + 1; ++v) {  // the last view: the queries'
+    reshaders.reserve(kViews + 1);
+    for (int v = 0; v < kViews + 1; ++v) {
       HairRenderOptions g;
       g.flash_elevation_deg = 15.f + float(rng.uniform(-2.5, 2.5));
       g.flash_azimuth_deg = float(rng.uniform(-2.5, 2.5));
       views.push_back(g);
-      reshaders.emplace_back(scene, camera(80, 60, rng.uniform(-2.5, 2.5), rng.uniform(-2.5, 2.5)), g);
+      reshaders.emplace_back(
+          s.scene,
+          s.camera(kDatabaseWidth, kDatabaseHeight, rng.uniform(-2.5, 2.5), rng.uniform(-2.5, 2.5)),
+          g);
     }
     std::vector<HairRenderOptions> materials;
-    for (int m = 0; m < kMaterials + kQueries; ++m) materials.push_back(material(rng, {}));
-    database.resize(kMaterials * kViews);
+    for (int m = 0; m < kMaterials + kQueries; ++m) materials.push_back(random_material(rng));
+    signatures.resize(kMaterials * kViews);
     queries.resize(kQueries);
-    parallel_for(0, materials.size(), [&](std::size_t m) {
-      HairRenderOptions o = materials[m];
-      const DualScatteringTables tables = build_dual_scattering_tables(o);
-      const bool query = m >= std::size_t(kMaterials);
-      for (int v = query ? kViews : 0; v < (query ? kViews + 1 : kViews); ++v) {
-        o.flash_elevation_deg = views[v].flash_elevation_deg;
-        o.flash_azimuth_deg = views[v].flash_azimuth_deg;
-        const Image color = reshaders[v].shade(o, tables).color;
-        ColorSignature s = hair_color_signature(color, blue_background_mask(color));
-        (query ? queries[m - kMaterials] : database[m * kViews + v]) = std::move(s);
-      }
-    }, 1);
+    parallel_for(
+        0, materials.size(),
+        [&](std::size_t m) {
+          HairRenderOptions o = materials[m];
+          const DualScatteringTables tables = build_dual_scattering_tables(o);
+          const bool query = m >= std::size_t(kMaterials);
+          for (int v = query ? kViews : 0; v < (query ? kViews + 1 : kViews); ++v) {
+            o.flash_elevation_deg = views[v].flash_elevation_deg;
+            o.flash_azimuth_deg = views[v].flash_azimuth_deg;
+            const Image color = reshaders[v].shade(o, tables).color;
+            ColorSignature f = hair_color_signature(color, blue_background_mask(color));
+            (query ? queries[m - kMaterials] : signatures[m * kViews + v]) = std::move(f);
+          }
+        },
+        1);
   }
 };
 
-const Setup& setup() {
-  static const Setup s;
-  return s;
+const Database& database() {
+  static const Database d;
+  return d;
 }
 
 void BM_Feature640x480(benchmark::State& state) {
-  const Setup& s = setup();
+  const Scene& s = scene();
   for (auto _ : state) {
     ColorSignature f = hair_color_signature(s.render, s.render_mask);
     benchmark::DoNotOptimize(f.weights.data());
@@ -125,10 +152,11 @@ void BM_Feature640x480(benchmark::State& state) {
   int pixels = 0;
   for (const float m : s.render_mask.data) pixels += m > 0.5f;
   state.counters["hair_pixels"] = pixels;
+  state.counters["clusters"] = double(hair_color_signature(s.render, s.render_mask).size());
 }
 
 void BM_BlueBackgroundMask640x480(benchmark::State& state) {
-  const Setup& s = setup();
+  const Scene& s = scene();
   for (auto _ : state) {
     Image mask = blue_background_mask(s.render);
     benchmark::DoNotOptimize(mask.data.data());
@@ -137,8 +165,8 @@ void BM_BlueBackgroundMask640x480(benchmark::State& state) {
 
 // One query per iteration (cycling through the queries), k = 1 or 10.
 void BM_Search5000(benchmark::State& state) {
-  const Setup& s = setup();
-  const SignatureIndex index(s.database);
+  const Database& s = database();
+  const SignatureIndex index(s.signatures);
   const std::size_t k = std::size_t(state.range(0));
   std::size_t q = 0, evaluated = 0, searches = 0;
   for (auto _ : state) {
@@ -153,8 +181,8 @@ void BM_Search5000(benchmark::State& state) {
 
 // The same without pruning (k = every signature): the brute-force reference.
 void BM_Search5000AllDistances(benchmark::State& state) {
-  const Setup& s = setup();
-  const SignatureIndex index(s.database);
+  const Database& s = database();
+  const SignatureIndex index(s.signatures);
   std::size_t q = 0;
   for (auto _ : state) {
     auto matches = index.nearest(s.queries[q++ % s.queries.size()], index.size());
@@ -164,12 +192,13 @@ void BM_Search5000AllDistances(benchmark::State& state) {
 
 // A pair of 50-cluster render features (two database materials).
 std::pair<const ColorSignature*, const ColorSignature*> emd_pair() {
-  const Setup& s = setup();
   const ColorSignature* a = nullptr;
-  for (const ColorSignature& f : s.database)
+  for (const ColorSignature& f : database().signatures)
     if (f.size() == 50) {
-      if (!a) a = &f;
-      else if (&f - a >= kViews) return {a, &f};
+      if (!a)
+        a = &f;
+      else if (&f - a >= kViews)
+        return {a, &f};
     }
   return {nullptr, nullptr};
 }

@@ -44,7 +44,8 @@ class TransportationSimplex {
   // Pivots to optimality; returns sum cost_ij f_ij.
   double solve() {
     double max_cost = 0;
-    for (std::size_t c = 0; c < std::size_t(m_) * n_; ++c) max_cost = std::max(max_cost, std::abs(cost_[c]));
+    for (std::size_t c = 0; c < std::size_t(m_) * n_; ++c)
+      max_cost = std::max(max_cost, std::abs(cost_[c]));
     // Potentials are sums of up to m + n costs: their rounding is far below this.
     const double tolerance = 1e-10 * std::max(max_cost, 1e-300);
     const long max_pivots = 100L * m_ * n_ + 1000;
@@ -63,7 +64,9 @@ class TransportationSimplex {
 
  private:
   double cost(int i, int j) const { return cost_[std::size_t(i) * n_ + j]; }
-  double reduced_cost(int i, int j) const { return cost(i, j) - potential_[i] - potential_[m_ + j]; }
+  double reduced_cost(int i, int j) const {
+    return cost(i, j) - potential_[i] - potential_[m_ + j];
+  }
 
   // The row-minimum rule: row by row, each row's mass to its cheapest open
   // columns, each allocation as much as the row and column still hold
@@ -100,7 +103,8 @@ class TransportationSimplex {
         }
       }
     }
-    if (int(basis_.size()) != nodes_ - 1) throw InternalError("transportation simplex: no initial basis");
+    if (int(basis_.size()) != nodes_ - 1)
+      throw InternalError("transportation simplex: no initial basis");
   }
 
   // Adjacency of the basis tree: half-edge 2k is cell k's end at its row
@@ -207,9 +211,8 @@ class TransportationSimplex {
     for (std::size_t t = 2; t < path.size(); t += 2) {
       const Cell& e = basis_[path[t]];
       const Cell& l = basis_[path[leave_at]];
-      if (e.flow < l.flow ||
-          (bland && e.flow == l.flow &&
-           std::size_t(e.row) * n_ + e.col < std::size_t(l.row) * n_ + l.col))
+      if (e.flow < l.flow || (bland && e.flow == l.flow &&
+                              std::size_t(e.row) * n_ + e.col < std::size_t(l.row) * n_ + l.col))
         leave_at = t;
     }
     const int leave = path[leave_at];
@@ -302,18 +305,20 @@ double earth_movers_distance(std::span<const double> supply, std::span<const dou
 
 double detail::earth_movers_distance(std::span<const double> supply, std::span<const double> demand,
                                      std::span<const double> cost, bool bland_only) {
-  if (supply.empty() || demand.empty()) throw InvalidArgument("emd", "supply and demand must not be empty");
+  if (supply.empty() || demand.empty())
+    throw InvalidArgument("emd", "supply and demand must not be empty");
   if (supply.size() > (1u << 15) || demand.size() > (1u << 15))
     throw InvalidArgument("emd", "at most 32768 sources and sinks");
   if (cost.size() != supply.size() * demand.size())
-    throw InvalidArgument("emd", "the cost matrix must hold " + std::to_string(supply.size()) + " x " +
-                                     std::to_string(demand.size()) + " values, got " +
+    throw InvalidArgument("emd", "the cost matrix must hold " + std::to_string(supply.size()) +
+                                     " x " + std::to_string(demand.size()) + " values, got " +
                                      std::to_string(cost.size()));
   const auto total = [](std::span<const double> x, const char* name) {
     double sum = 0;
     for (const double v : x) {
       if (!std::isfinite(v) || v < 0)
-        throw InvalidArgument(std::string("emd ") + name, "must be finite and >= 0, got " + std::to_string(v));
+        throw InvalidArgument(std::string("emd ") + name,
+                              "must be finite and >= 0, got " + std::to_string(v));
       sum += v;
     }
     return sum;

@@ -22,8 +22,8 @@ ColorSignature random_signature(std::mt19937& rng, int n) {
   ColorSignature s;
   double sum = 0;
   for (int i = 0; i < n; ++i) {
-    s.colors.push_back(centre + Eigen::Vector3f(30 * (u(rng) - 0.5f), 20 * (u(rng) - 0.5f),
-                                                25 * (u(rng) - 0.5f)));
+    s.colors.push_back(
+        centre + Eigen::Vector3f(30 * (u(rng) - 0.5f), 20 * (u(rng) - 0.5f), 25 * (u(rng) - 0.5f)));
     s.weights.push_back(0.05f + u(rng));
     sum += s.weights.back();
   }
@@ -164,7 +164,8 @@ TEST(EarthMoversDistance, GeneralProblemsAgreeWithOpenCv) {
     for (double& x : b) x /= sb;
     for (double& x : c) x = kind == 2 ? small_int(rng) : 10 * u(rng);
     const double ours = earth_movers_distance(a, b, c), theirs = opencv_emd(a, b, c);
-    EXPECT_NEAR(ours, theirs, 1e-4 * std::max(1.0, theirs)) << "kind " << kind << ", " << m << " x " << n;
+    EXPECT_NEAR(ours, theirs, 1e-4 * std::max(1.0, theirs))
+        << "kind " << kind << ", " << m << " x " << n;
     // Bland's rule alone (the fallback after a run of degenerate pivots)
     // reaches the same optimum.
     EXPECT_NEAR(detail::earth_movers_distance(a, b, c, true), ours, 1e-9 * (1 + ours));
@@ -188,9 +189,11 @@ TEST(EarthMoversDistance, DegenerateAndBadInput) {
                                   std::vector<double>{1, 2}),
             0.0);
   const std::vector<double> cost6(6, 1.0);
-  EXPECT_THROW(earth_movers_distance(half, std::vector<double>{0.5, 0.6, 0.1}, cost6), InvalidArgument);
+  EXPECT_THROW(earth_movers_distance(half, std::vector<double>{0.5, 0.6, 0.1}, cost6),
+               InvalidArgument);
   EXPECT_THROW(earth_movers_distance(half, third, std::vector<double>(5, 1.0)), InvalidArgument);
-  EXPECT_THROW(earth_movers_distance(std::vector<double>{1.5, -0.5}, third, cost6), InvalidArgument);
+  EXPECT_THROW(earth_movers_distance(std::vector<double>{1.5, -0.5}, third, cost6),
+               InvalidArgument);
   std::vector<double> nan_cost = cost6;
   nan_cost[4] = std::numeric_limits<double>::quiet_NaN();
   EXPECT_THROW(earth_movers_distance(half, third, nan_cost), InvalidArgument);
@@ -202,7 +205,8 @@ TEST(EarthMoversDistance, DegenerateAndBadInput) {
   EXPECT_THROW(earth_movers_distance(ColorSignature{}, one), InvalidArgument);
   EXPECT_THROW(earth_movers_distance(one, ColorSignature{{{1, 2, 3}}, {0.f}}), InvalidArgument);
   EXPECT_THROW(earth_movers_distance(one, ColorSignature{{{1, 2, 3}}, {-1.f}}), InvalidArgument);
-  EXPECT_THROW(earth_movers_distance(one, ColorSignature{{{1, 2, 3}, {4, 5, 6}}, {1.f}}), InvalidArgument);
+  EXPECT_THROW(earth_movers_distance(one, ColorSignature{{{1, 2, 3}, {4, 5, 6}}, {1.f}}),
+               InvalidArgument);
   const float nan = std::numeric_limits<float>::quiet_NaN();
   EXPECT_THROW(earth_movers_distance(one, ColorSignature{{{1, nan, 3}}, {1.f}}), InvalidArgument);
   EXPECT_THROW(emd_centroid_lower_bound(one, ColorSignature{}), InvalidArgument);

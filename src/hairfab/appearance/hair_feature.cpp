@@ -13,13 +13,16 @@
 
 namespace hairfab {
 
-void HairFeatureOptions::validate() const { validate_fields(*this, "feature"); }
+void HairFeatureOptions::validate() const {
+  validate_fields(*this, "feature");
+}
 
 namespace {
 
 // The subsample keeps at least this many pixels per cluster (when the mask
-// has them): 1 in 50 of a small mask would leave k-means fewer points than
-// clusters. Never binding for a 640x480 hair region (>= 50,000 pixels).
+// has them): 1 in 50 of a small mask would leave k-means about as many
+// points as clusters. With the defaults it binds below 50,000 masked pixels
+// (a 640x480 back-of-head render has about 40,000).
 constexpr std::size_t kMinSamplesPerCluster = 20;
 constexpr std::size_t kMaxSignatureSize = 256;  // HairFeatureOptions::clusters' maximum
 
@@ -60,7 +63,8 @@ std::uint32_t nearest(const LabPoints& p, std::size_t i, const Centres& c) {
 }
 
 void assign_all(const LabPoints& p, const Centres& c, std::vector<std::uint32_t>& label) {
-  parallel_for(0, p.size(), [&](std::size_t i) { label[i] = nearest(p, i, c); }, 256);
+  parallel_for(
+      0, p.size(), [&](std::size_t i) { label[i] = nearest(p, i, c); }, 256);
 }
 
 // k-means++ (Arthur and Vassilvitskii 2007): the first seed uniform, each
@@ -118,19 +122,26 @@ void lloyd(const LabPoints& p, Centres& c, int max_iterations) {
       if (count[k] > 0)
         next.push(float(sl[k] / count[k]), float(sa[k] / count[k]), float(sb[k] / count[k]));
     // After a removal the labels index other centres: compare afresh.
-    if (next.size() == c.size()) previous.swap(label);
-    else previous.clear();
+    if (next.size() == c.size())
+      previous.swap(label);
+    else
+      previous.clear();
     label.resize(p.size());
     c = std::move(next);
   }
 }
 
+void require_rgb(const Image& rgb) {
+  if (rgb.empty() || rgb.width <= 0 || rgb.height <= 0) throw InvalidArgument("image", "is empty");
+  if (rgb.channels != 3)
+    throw InvalidArgument("image",
+                          "must have 3 channels (RGB), got " + std::to_string(rgb.channels));
+}
+
 }  // namespace
 
 Image blue_background_mask(const Image& rgb) {
-  if (rgb.empty() || rgb.width <= 0 || rgb.height <= 0) throw InvalidArgument("image", "is empty");
-  if (rgb.channels != 3)
-    throw InvalidArgument("image", "must have 3 channels (RGB), got " + std::to_string(rgb.channels));
+  require_rgb(rgb);
   const int w = rgb.width, h = rgb.height;
   Image keep(w, h, 1);
   for (int y = 0; y < h; ++y)
@@ -142,49 +153,53 @@ Image blue_background_mask(const Image& rgb) {
   Image rows(w, h, 1), out(w, h, 1);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x)
-      rows.at(x, y) = std::min({keep.at(std::max(x - 1, 0), y), keep.at(x, y),
-                                keep.at(std::min(x + 1, w - 1), y)});
+      rows.at(x, y) = std::min(
+          {keep.at(std::max(x - 1, 0), y), keep.at(x, y), keep.at(std::min(x + 1, w - 1), y)});
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x)
-      out.at(x, y) = std::min({rows.at(x, std::max(y - 1, 0)), rows.at(x, y),
-                               rows.at(x, std::min(y + 1, h - 1))});
+      out.at(x, y) = std::min(
+          {rows.at(x, std::max(y - 1, 0)), rows.at(x, y), rows.at(x, std::min(y + 1, h - 1))});
   return out;
 }
 
 ColorSignature hair_color_signature(const Image& rgb, const Image& mask,
                                     const HairFeatureOptions& options) {
   options.validate();
-  if (rgb.empty() || rgb.width <= 0 || rgb.height <= 0) throw InvalidArgument("image", "is empty");
-  if (rgb.channels != 3)
-    throw InvalidArgument("image", "must have 3 channels (RGB), got " + std::to_string(rgb.channels));
+  require_rgb(rgb);
   require_same_size(rgb, mask, "mask", 1);
 
   std::vector<std::size_t> pixels;  // masked pixel indices, scan order
   for (std::size_t i = 0; i < mask.data.size(); ++i) {
     const float m = mask.data[i];
     const auto where = [&] {
-      return " at pixel (" + std::to_string(i % rgb.width) + ", " + std::to_string(i / rgb.width) + ")";
+      return " at pixel (" + std::to_string(i % rgb.width) + ", " + std::to_string(i / rgb.width) +
+             ")";
     };
     if (!std::isfinite(m)) throw InvalidData("hair mask: a non-finite value" + where());
     if (!(m > 0.5f)) continue;
     for (int c = 0; c < 3; ++c)
-      if (!std::isfinite(rgb.data[3 * i + c])) throw InvalidData("hair image: a non-finite value" + where());
+      if (!std::isfinite(rgb.data[3 * i + c]))
+        throw InvalidData("hair image: a non-finite value" + where());
     pixels.push_back(i);
   }
   if (pixels.size() < std::size_t(options.min_pixels))
-    throw InvalidArgument("mask", "selects " + std::to_string(pixels.size()) +
-                                      " hair pixels; the feature needs at least feature.min_pixels = " +
-                                      std::to_string(options.min_pixels));
+    throw InvalidArgument("mask",
+                          "selects " + std::to_string(pixels.size()) +
+                              " hair pixels; the feature needs at least feature.min_pixels = " +
+                              std::to_string(options.min_pixels));
 
   LabPoints lab(pixels.size());
-  parallel_for(0, pixels.size(), [&](std::size_t i) {
-    const float* p = &rgb.data[3 * pixels[i]];
-    const Eigen::Vector3f v = linear_rgb_to_lab(
-        {std::clamp(p[0], 0.f, 1.f), std::clamp(p[1], 0.f, 1.f), std::clamp(p[2], 0.f, 1.f)});
-    lab.l[i] = v.x();
-    lab.a[i] = v.y();
-    lab.b[i] = v.z();
-  }, 1024);
+  parallel_for(
+      0, pixels.size(),
+      [&](std::size_t i) {
+        const float* p = &rgb.data[3 * pixels[i]];
+        const Eigen::Vector3f v = linear_rgb_to_lab(
+            {std::clamp(p[0], 0.f, 1.f), std::clamp(p[1], 0.f, 1.f), std::clamp(p[2], 0.f, 1.f)});
+        lab.l[i] = v.x();
+        lab.a[i] = v.y();
+        lab.b[i] = v.z();
+      },
+      1024);
 
   const std::size_t k = std::size_t(options.clusters);
   const std::size_t stride = std::clamp<std::size_t>(pixels.size() / (kMinSamplesPerCluster * k), 1,
@@ -212,8 +227,9 @@ ColorSignature hair_color_signature(const Image& rgb, const Image& mask,
   double total = 0;
   for (std::size_t c = 0; c < centres.size(); ++c) total += double(centres.l[c]) * double(count[c]);
   if (!(total > 0))
-    throw InvalidData("hair image: every masked pixel is black (L* = 0), so the luminance-weighted "
-                      "colour feature has no weight");
+    throw InvalidData(
+        "hair image: every masked pixel is black (L* = 0), so the luminance-weighted "
+        "colour feature has no weight");
   ColorSignature s;
   for (std::size_t c = 0; c < centres.size(); ++c) {
     const double weight = double(centres.l[c]) * double(count[c]) / total;

@@ -21,10 +21,8 @@ namespace {
 
 // Flat colours in horizontal bands of the given heights, 80 pixels wide.
 struct Bands {
-  std::vector<Eigen::Vector3f> colors{{0.30f, 0.12f, 0.05f},
-                                      {0.05f, 0.03f, 0.02f},
-                                      {0.70f, 0.55f, 0.30f},
-                                      {0.15f, 0.15f, 0.16f}};
+  std::vector<Eigen::Vector3f> colors{
+      {0.30f, 0.12f, 0.05f}, {0.05f, 0.03f, 0.02f}, {0.70f, 0.55f, 0.30f}, {0.15f, 0.15f, 0.16f}};
   std::vector<int> heights{30, 50, 20, 25};
   Image image;
   Image mask;
@@ -253,9 +251,9 @@ TEST(HairColorSignature, BadInputIsRefused) {
   EXPECT_THROW(hair_color_signature(image, Image(64, 48, 1, 0.f), lenient), InvalidArgument);
   // All black: L* = 0 everywhere, no weight to normalise.
   EXPECT_THROW(hair_color_signature(Image(64, 48, 3, 0.f), mask), InvalidData);
-  for (const auto& bad : {HairFeatureOptions{.clusters = 0}, HairFeatureOptions{.subsample = 0},
-                          HairFeatureOptions{.max_iterations = 0},
-                          HairFeatureOptions{.min_pixels = 0}})
+  for (const auto& bad :
+       {HairFeatureOptions{.clusters = 0}, HairFeatureOptions{.subsample = 0},
+        HairFeatureOptions{.max_iterations = 0}, HairFeatureOptions{.min_pixels = 0}})
     EXPECT_THROW(hair_color_signature(image, mask, bad), InvalidArgument);
 }
 
@@ -273,8 +271,8 @@ TEST(BlueBackgroundMask, ExcludesBlueAndErodes) {
   for (int y = 5; y < 20; ++y)
     for (int x = 8; x < 30; ++x) paint(x, y, {0.3f, 0.15f, 0.1f});
   for (int x = 8; x < 30; ++x) paint(x, 20, {0.2f, 0.1f, 0.6f});  // blended: b > g, b > r
-  for (int y = 0; y < h; ++y) paint(35, y, {0.3f, 0.2f, 0.1f});    // a thin strand
-  paint(2, 2, {0.5f, 0.5f, 0.5f});                                  // b == g == r: kept, then eroded
+  for (int y = 0; y < h; ++y) paint(35, y, {0.3f, 0.2f, 0.1f});   // a thin strand
+  paint(2, 2, {0.5f, 0.5f, 0.5f});                                // b == g == r: kept, then eroded
   const Image mask = blue_background_mask(rgb);
   ASSERT_EQ(mask.channels, 1);
   for (int y = 0; y < h; ++y)

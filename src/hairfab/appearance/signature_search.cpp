@@ -54,25 +54,28 @@ std::vector<SignatureMatch> SignatureIndex::nearest(const ColorSignature& query,
   std::mutex best_mutex;
   std::atomic<double> threshold{std::numeric_limits<double>::infinity()};
   std::atomic<std::size_t> next{0}, evaluated{0};
-  parallel_for(0, n, [&](std::size_t) {
-    const std::size_t i = order[next.fetch_add(1)];
-    const double limit = threshold.load(std::memory_order_relaxed);
-    // EMD >= bound: a candidate whose bound exceeds the k-th best distance
-    // cannot enter (the margin covers the bound's rounding, so ties by index
-    // stay exact).
-    if (bound[i] > limit + 1e-9 * (1 + limit)) return;
-    const SignatureMatch match{i, earth_movers_distance(query, signatures_[i])};
-    evaluated.fetch_add(1, std::memory_order_relaxed);
-    const std::lock_guard<std::mutex> lock(best_mutex);
-    if (best.size() == k && !before(match, best.front())) return;
-    best.push_back(match);
-    std::push_heap(best.begin(), best.end(), before);
-    if (best.size() > k) {
-      std::pop_heap(best.begin(), best.end(), before);
-      best.pop_back();
-    }
-    if (best.size() == k) threshold.store(best.front().distance, std::memory_order_relaxed);
-  }, 8);
+  parallel_for(
+      0, n,
+      [&](std::size_t) {
+        const std::size_t i = order[next.fetch_add(1)];
+        const double limit = threshold.load(std::memory_order_relaxed);
+        // EMD >= bound: a candidate whose bound exceeds the k-th best distance
+        // cannot enter (the margin covers the bound's rounding, so ties by index
+        // stay exact).
+        if (bound[i] > limit + 1e-9 * (1 + limit)) return;
+        const SignatureMatch match{i, earth_movers_distance(query, signatures_[i])};
+        evaluated.fetch_add(1, std::memory_order_relaxed);
+        const std::lock_guard<std::mutex> lock(best_mutex);
+        if (best.size() == k && !before(match, best.front())) return;
+        best.push_back(match);
+        std::push_heap(best.begin(), best.end(), before);
+        if (best.size() > k) {
+          std::pop_heap(best.begin(), best.end(), before);
+          best.pop_back();
+        }
+        if (best.size() == k) threshold.store(best.front().distance, std::memory_order_relaxed);
+      },
+      8);
   std::sort(best.begin(), best.end(), before);
   if (stats) *stats = {evaluated.load(), n - evaluated.load()};
   return best;

@@ -50,7 +50,8 @@ std::vector<ColorSignature> database(std::mt19937& rng, int count) {
 std::vector<SignatureMatch> brute_force(const ColorSignature& query,
                                         const std::vector<ColorSignature>& db) {
   std::vector<SignatureMatch> all;
-  for (std::size_t i = 0; i < db.size(); ++i) all.push_back({i, earth_movers_distance(query, db[i])});
+  for (std::size_t i = 0; i < db.size(); ++i)
+    all.push_back({i, earth_movers_distance(query, db[i])});
   std::sort(all.begin(), all.end(), [](const SignatureMatch& x, const SignatureMatch& y) {
     return x.distance < y.distance || (x.distance == y.distance && x.index < y.index);
   });
@@ -99,7 +100,7 @@ TEST(SignatureSearch, TiesAndThreadCountDoNotChangeTheAnswer) {
   std::mt19937 rng(2);
   std::vector<ColorSignature> db = database(rng, 150);
   const ColorSignature query = db[40];
-  db[7] = query;   // two exact copies of the query, at 7, 40 and 120:
+  db[7] = query;    // two exact copies of the query, at 7, 40 and 120:
   db[120] = query;  // distance 0 three times, in index order
   const std::vector<SignatureMatch> got = SignatureIndex(db).nearest(query, 3);
   ASSERT_EQ(got.size(), 3u);

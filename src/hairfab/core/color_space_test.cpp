@@ -41,8 +41,8 @@ TEST(LinearRgbToLab, RoundTrip) {
     expect_near(lab_to_linear_rgb(linear_rgb_to_lab(rgb)), rgb, 2e-5f);
   }
   // And from Lab: in-gamut Lab values of dark and light colours.
-  for (const Eigen::Vector3f& lab : {Eigen::Vector3f(5, 2, -3), Eigen::Vector3f(40, 20, 30),
-                                    Eigen::Vector3f(75, -10, 5)})
+  for (const Eigen::Vector3f& lab :
+       {Eigen::Vector3f(5, 2, -3), Eigen::Vector3f(40, 20, 30), Eigen::Vector3f(75, -10, 5)})
     expect_near(linear_rgb_to_lab(lab_to_linear_rgb(lab)), lab, 1e-3f);
 }
 
