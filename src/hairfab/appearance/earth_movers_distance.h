@@ -28,19 +28,20 @@ namespace hairfab {
 
 // The EMD of two signatures, each normalised to total weight 1 (so small
 // float rounding of their sums does not matter): sum_ij f_ij |C^a_i - C^b_j|,
-// in Lab units. Symmetric, 0 for identical signatures, a metric for equal masses (Rubner
-// et al.). Zero-weight clusters take no part.
-// Throws InvalidArgument for an empty signature, colours and weights of
-// different lengths, or weights that are negative, non-finite or all zero.
+// in Lab units. Symmetric, 0 for identical signatures, a metric for equal
+// masses (Rubner et al.). Zero-weight clusters take no part. Throws
+// InvalidArgument for an empty signature, colours and weights of different
+// lengths, non-finite colours, or weights that are negative, non-finite or
+// all zero.
 double earth_movers_distance(const ColorSignature& a, const ColorSignature& b);
 
-// The general transportation problem: m = supply.size() sources,
-// n = demand.size() sinks, cost m x n row-major (cost[i * n + j] from source
-// i to sink j); every value finite, supplies and demands >= 0, their sums
-// equal within 1e-6 relative (the demands are then scaled to the supply's
-// sum). Returns the least total cost sum_ij cost_ij f_ij (not divided by the
-// total mass; for masses summing to 1 it is Rubner's EMD). Throws
-// InvalidArgument otherwise.
+// The general transportation problem: m = supply.size() sources and
+// n = demand.size() sinks (each 1 to 32768), cost m x n row-major
+// (cost[i * n + j] from source i to sink j); every value finite, supplies
+// and demands >= 0, their sums equal within 1e-6 relative (the demands are
+// then scaled to the supply's sum). Returns the least total cost
+// sum_ij cost_ij f_ij (not divided by the total mass; for masses summing to
+// 1 it is Rubner's EMD). Throws InvalidArgument otherwise.
 double earth_movers_distance(std::span<const double> supply, std::span<const double> demand,
                              std::span<const double> cost);
 
