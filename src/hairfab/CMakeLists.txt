@@ -40,10 +40,10 @@ hairfab_add_layer(mvs PUBLIC_DEPS hairfab::orient hairfab::geometry hairfab::str
                   TEST_DEPS hairfab::io hairfab::render)
 target_include_directories(hairfab_mvs SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 # Appearance estimation (Bonneel et al. 2009, issue 13): the Lab colour
-# feature, the exact earth mover's distance and nearest-neighbour search on
-# the renderer's re-shading. Every .cpp of appearance/ is built (the glob);
-# OpenCV is private, for the photo side; the tests check cv::EMD and
-# cv::erode against ours.
+# feature, the exact earth mover's distance and nearest-neighbour search,
+# on the renderer. Every .cpp of appearance/ is built (the layer's glob).
+# OpenCV is private (the photo side); the tests compare ours with cv::EMD
+# and cv::erode.
 hairfab_add_layer(appearance PUBLIC_DEPS hairfab::render hairfab::strands hairfab::core hairfab::util
                   PRIVATE_DEPS ${OpenCV_LIBS} TEST_DEPS ${OpenCV_LIBS})
 target_include_directories(hairfab_appearance SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
