@@ -95,11 +95,18 @@ Strands straight(std::uint64_t seed, std::size_t count, const ParametricHead& he
 // The errors of one estimate against the truth.
 struct Errors {
   double melanin = 0;  // |(m_hat1, m_hat2) - truth| (Euclidean)
+  double colour = 0;   // mean |exp(-A) - truth's| over RGB: the fibre colour the melanins give
   double lobes = 0;    // mean |alpha - truth| over R, TT, TRT (deg)
   double noise = 0;    // |N_g - truth|
 };
+double fibre_colour_error(const AppearanceParams& a, const AppearanceParams& b) {
+  const Rgb ta = (-appearance_render_options(a).marschner.sigma_a).array().exp();
+  const Rgb tb = (-appearance_render_options(b).marschner.sigma_a).array().exp();
+  return double((ta - tb).cwiseAbs().mean());
+}
 Errors errors(const AppearanceParams& e, const AppearanceParams& t) {
   return {std::hypot(e.eumelanin_hat - t.eumelanin_hat, e.pheomelanin_hat - t.pheomelanin_hat),
+          fibre_colour_error(e, t),
           (std::abs(e.alpha_r_deg - t.alpha_r_deg) + std::abs(e.alpha_tt_deg - t.alpha_tt_deg) +
            std::abs(e.alpha_trt_deg - t.alpha_trt_deg)) /
               3.0,
@@ -175,15 +182,16 @@ int main(int argc, char** argv) {
   held_options.seed = 424242;  // other jitter, noise seeds and parameters
   Json out = Json::object();
   std::vector<double> ratios, search_ms, refine_s;
-  std::printf("\n| held-out case | photos | melanin error median / p90 | lobe error median / p90 (deg) "
-              "| noise error median / p90 | delta NN median | refined: melanin median, lobes median, "
-              "delta median (photos) |\n|---|---|---|---|---|---|---|\n");
+  std::printf("\n| held-out case | photos | melanin (m_hat) error median / p90 | fibre colour error "
+              "median / p90 | lobe error median / p90 (deg) | noise error median / p90 | delta NN "
+              "median | refined: colour median, lobes median, delta median (NN delta of the same "
+              "photos) |\n|---|---|---|---|---|---|---|---|\n");
   Image first_photo;
   ColorSignature first_feature;
   AppearanceMatch first_match;
   Progress progress("held-out photos", std::uint64_t(4 * args.held_out));
   for (int ci = 0; ci < 4; ++ci) {
-    std::vector<double> mel, lob, noi, delta, rmel, rlob, rdelta;
+    std::vector<double> mel, col, lob, noi, delta, rcol, rlob, rdelta;
     for (int j = 0; j < args.held_out; ++j) {
       const std::size_t item = std::size_t(1000 * (ci + 1) + j);
       const int c = int(Rng::for_item(77, item).uniform() * db.options.configurations);
@@ -197,7 +205,7 @@ int main(int argc, char** argv) {
       }
       const HairImage render = render_appearance_sample(unchecked, ci == 2 ? similar : hair, &head,
                                                          conf, truth);
-      const Image mask = blue_background_mask(render.color);
+      const Image mask = appearance_render_mask(render);
       Image photo = render.color;
       PhotoEncoding encoding = PhotoEncoding::kLinear;
       if (ci == 3) photo = degrade(render.color, item), encoding = PhotoEncoding::kSrgb;
@@ -211,31 +219,35 @@ int main(int argc, char** argv) {
       ratios.push_back(m.neighbour_ratio);
       const AppearanceParams& est = db.samples[m.overall[0].sample].params;
       const Errors e = errors(est, truth);
-      mel.push_back(e.melanin), lob.push_back(e.lobes), noi.push_back(e.noise);
+      mel.push_back(e.melanin), col.push_back(e.colour), lob.push_back(e.lobes),
+          noi.push_back(e.noise);
       delta.push_back(m.overall[0].distance);
       if (ci == 0 && j == 0) first_photo = prepared.rgb, first_feature = feature, first_match = m.overall[0];
       if (j < args.refine) {
         const AppearanceRefinement r =
             refine_appearance(db, hair, &head, m.overall[0].sample, feature);
         const Errors re = errors(r.params, truth);
-        rmel.push_back(re.melanin), rlob.push_back(re.lobes), rdelta.push_back(r.distance);
+        rcol.push_back(re.colour), rlob.push_back(re.lobes), rdelta.push_back(r.distance);
         refine_s.push_back(r.seconds);
       }
       progress.advance();
     }
-    std::printf("| %s (%s) | %d | %.3f / %.3f | %.1f / %.1f | %.2f / %.2f | %.2f | %.3f, %.1f, %.2f (%zu) |\n",
+    const std::vector<double> nn_of_refined(delta.begin(), delta.begin() + long(rdelta.size()));
+    std::printf("| %s (%s) | %d | %.3f / %.3f | %.3f / %.3f | %.1f / %.1f | %.2f / %.2f | %.2f | "
+                "%.3f, %.1f, %.2f (%.2f) |\n",
                 cases[ci].name, cases[ci].what, args.held_out, quantile(mel, 0.5), quantile(mel, 0.9),
-                quantile(lob, 0.5), quantile(lob, 0.9), quantile(noi, 0.5), quantile(noi, 0.9),
-                quantile(delta, 0.5), quantile(rmel, 0.5), quantile(rlob, 0.5), quantile(rdelta, 0.5),
-                rmel.size());
+                quantile(col, 0.5), quantile(col, 0.9), quantile(lob, 0.5), quantile(lob, 0.9),
+                quantile(noi, 0.5), quantile(noi, 0.9), quantile(delta, 0.5), quantile(rcol, 0.5),
+                quantile(rlob, 0.5), quantile(rdelta, 0.5), quantile(nn_of_refined, 0.5));
     out[cases[ci].name] = {{"melanin", {quantile(mel, 0.5), quantile(mel, 0.9)}},
+                           {"colour", {quantile(col, 0.5), quantile(col, 0.9)}},
                            {"lobes_deg", {quantile(lob, 0.5), quantile(lob, 0.9)}},
                            {"noise", {quantile(noi, 0.5), quantile(noi, 0.9)}},
                            {"delta_nn_median", quantile(delta, 0.5)},
-                           {"refined_melanin_median", quantile(rmel, 0.5)},
+                           {"refined_colour_median", quantile(rcol, 0.5)},
                            {"refined_lobes_median", quantile(rlob, 0.5)},
                            {"refined_delta_median", quantile(rdelta, 0.5)},
-                           {"delta_nn_of_refined", quantile(std::vector<double>(delta.begin(), delta.begin() + long(rdelta.size())), 0.5)}};
+                           {"nn_delta_of_refined_median", quantile(nn_of_refined, 0.5)}};
   }
   progress.finish();
   std::vector<double> finite;
@@ -275,9 +287,8 @@ int main(int argc, char** argv) {
         AppearanceParams p = nn.params;
         p.*axis.field = axis.lo + (axis.hi - axis.lo) * float(k) / float(kSteps - 1);
         const HairImage image = render_appearance_sample(db, hair, &head, nn.configuration, p);
-        const double d = earth_movers_distance(
-            hair_color_signature(image.color, blue_background_mask(image.color), db.options.feature),
-            first_feature);
+        const double d =
+            earth_movers_distance(appearance_render_feature(image, db.options.feature), first_feature);
         csv << axis.name << "," << p.*axis.field << "," << d << "," << nn.params.*axis.field << "\n";
         sweep.advance();
       }

@@ -326,7 +326,7 @@ CLI::App* add_render(CLI::App& parent, std::function<int()>& run) {
       const HairImage image = render_appearance_sample(
           db, files.strands, files.head ? &*files.head : nullptr, configuration, params);
       io::write_linear_image(image.color, o->output);
-      if (!o->mask.empty()) io::write_image(blue_background_mask(image.color), o->mask);
+      if (!o->mask.empty()) io::write_image(appearance_render_mask(image), o->mask);
       say("wrote " + o->output);
       return 0;
     };

@@ -482,7 +482,7 @@ def test_mvs_reconstructs_oriented_points_and_grows_strands(tmp_path, hairstyle,
 
 
 def test_appearance_database_estimate_and_feature(tmp_path, head):
-    hair = hairfab.generate(style="straight", count=400, points_per_strand=12, seed=3)
+    hair = hairfab.generate(style="straight", count=2000, points_per_strand=12, seed=3)
     db = tmp_path / "db.hfdb"
     small = dict(samples=12, configurations=3, width=64, height=48, samples_per_pixel=1,
                  feature={"clusters": 12, "min_pixels": 100})

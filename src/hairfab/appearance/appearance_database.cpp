@@ -165,6 +165,17 @@ void check_hairstyle(const AppearanceDatabase& db, const Strands& strands) {
 
 }  // namespace
 
+Image appearance_render_mask(const HairImage& image) {
+  Image mask = blue_background_mask(image.color);
+  for (std::size_t i = 0; i < mask.data.size(); ++i)
+    if (!(image.hair_alpha.data[i] >= 0.5f)) mask.data[i] = 0.f;
+  return mask;
+}
+
+ColorSignature appearance_render_feature(const HairImage& image, const HairFeatureOptions& options) {
+  return hair_color_signature(image.color, appearance_render_mask(image), options);
+}
+
 AppearanceHairstyleGeometry read_appearance_hairstyle(const AppearanceDatabase& db,
                                                       const std::string& hair,
                                                       const std::string& head) {
@@ -258,8 +269,15 @@ void build_appearance_database(AppearanceDatabase& db, const Strands& strands,
           reshader.shade(appearance_sample_render_options(options, configuration, sample.params));
       shade_s += shade.seconds();
       Timer feature;
-      sample.feature = hair_color_signature(image.color, blue_background_mask(image.color),
-                                            options.feature);
+      try {
+        sample.feature = appearance_render_feature(image, options.feature);
+      } catch (const InvalidArgument& e) {
+        throw InvalidArgument("appearance_db",
+                              "the render of sample " + std::to_string(i) + " (configuration " +
+                                  std::to_string(ci) + ") has too little hair in view (" +
+                                  e.what() + "): render larger or frame the hair",
+                              InvalidArgument::kSentence);
+      }
       feature_s += feature.seconds();
       db.samples.push_back(std::move(sample));
       if (options.thumbnails) db.thumbnails.push_back(make_thumbnail(image.color, tw, th));

@@ -209,6 +209,15 @@ HairRenderOptions appearance_sample_render_options(const AppearanceDatabaseOptio
                                                    const AppearanceConfiguration& configuration,
                                                    const AppearanceParams& params);
 
+// The hair pixels of a database render: Bonneel sec. 4.2's rule (not blue,
+// then a 3x3 erosion; hair_feature.h) and, ours, only where a camera ray
+// hits a fibre first in at least half of the pixel's samples: the head is
+// not hair. Bonneel's models (80k-120k strands) hide the head; ours are
+// sparser, and a user's mask of a photo selects hair, not skin.
+Image appearance_render_mask(const HairImage& image);
+// The feature of a database render under that mask.
+ColorSignature appearance_render_feature(const HairImage& image, const HairFeatureOptions& options);
+
 // Called after new samples were added (with the database so far) at most
 // every `checkpoint_seconds` and at the end of every configuration; the CLI
 // writes the file there, so an interrupted build loses only the samples

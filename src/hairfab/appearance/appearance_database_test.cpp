@@ -22,7 +22,7 @@ namespace fs = std::filesystem;
 // A small database: a short straight hairstyle on the parametric head, a
 // 64x48 back view, a few configurations.
 struct SmallDatabase {
-  Strands strands = testing::generated_hairstyle(HairStyle::kStraight, 400, 12);
+  Strands strands = testing::generated_hairstyle(HairStyle::kStraight, 2000, 12);
   TriMesh head = ParametricHead().mesh(12);
 
   AppearanceDatabase fresh(int samples = 24, int configurations = 4) const {
@@ -239,8 +239,7 @@ TEST(AppearanceDatabase, ASampleRenderedAfreshHasItsStoredFeature) {
     const AppearanceSample& smp = db.samples[i];
     const HairImage image =
         render_appearance_sample(db, s.strands, &s.head, smp.configuration, smp.params);
-    const ColorSignature f =
-        hair_color_signature(image.color, blue_background_mask(image.color), db.options.feature);
+    const ColorSignature f = appearance_render_feature(image, db.options.feature);
     EXPECT_EQ(earth_movers_distance(f, smp.feature), 0.0) << "sample " << i;
   }
 }

@@ -277,9 +277,8 @@ AppearanceRefinement refine_appearance(const AppearanceDatabase& db, const Stran
     const HairImage image =
         reshader.shade(appearance_sample_render_options(db.options, configuration, p));
     ++out.evaluations;
-    const double d = earth_movers_distance(
-        hair_color_signature(image.color, blue_background_mask(image.color), db.options.feature),
-        photo);
+    const double d =
+        earth_movers_distance(appearance_render_feature(image, db.options.feature), photo);
     if (d < out.distance) out.distance = d, out.params = p;
     return d;
   };

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <vector>
 
@@ -16,7 +17,7 @@ namespace hairfab {
 namespace {
 
 struct Fixture {
-  Strands strands = testing::generated_hairstyle(HairStyle::kStraight, 400, 12);
+  Strands strands = testing::generated_hairstyle(HairStyle::kStraight, 2000, 12);
   TriMesh head = ParametricHead().mesh(12);
 
   AppearanceDatabase build(int samples, int configurations, std::uint64_t seed = 1,
@@ -45,7 +46,7 @@ PhotoPreprocessOptions small_photo_options() {
 
 // A render as a photo: linear radiance and the database's mask rule.
 PreparedPhoto as_photo(const HairImage& image, int width, int height) {
-  const Image mask = blue_background_mask(image.color);
+  const Image mask = appearance_render_mask(image);
   return prepare_appearance_photo(image.color, PhotoEncoding::kLinear, &mask, std::nullopt,
                                   std::nullopt, width, height, small_photo_options());
 }
@@ -140,6 +141,53 @@ TEST(AppearanceEstimate, RefinementLowersTheDistanceOfAHeldOutRender) {
   EXPECT_THROW(refine_appearance(db, testing::generated_hairstyle(HairStyle::kWavy, 400, 12),
                                  &f.head, 0, feature, ro),
                InvalidData);
+}
+
+// Issue 13: on held-out renders (parameters, view and flash jitter and
+// noise seeds not in the database) the nearest neighbour's melanins are
+// within a bound of the truth. The bound is on what the melanins determine,
+// the fibre's colour exp(-A) (mean absolute difference over RGB): in
+// (m_hat1, m_hat2) itself dark hair has no defined pheomelanin (m_hat1 near
+// 0 is black whatever m_hat2), so those errors measure the ambiguity, not
+// the estimate. The estimate must be at least twice as close as a random
+// database sample (measured on this 150-sample, 128x96 database: 0.028
+// against 0.136, so 5x).
+TEST(AppearanceEstimate, HeldOutMelaninErrorIsBounded) {
+  const Fixture f;
+  const AppearanceDatabase db = f.build(150, 6, 1, 128, 96);
+  const std::vector<AppearanceDatabase> dbs{db};
+  const AppearanceMatcher matcher(dbs);
+  AppearanceDatabaseOptions held = db.options;
+  held.seed = 31337;
+  // The colour the melanins give a fibre: its transmittance exp(-A) per
+  // channel (dark hair hides its pheomelanin: m_hat2 is not identifiable
+  // there, its colour is).
+  const auto colour_error = [](const AppearanceParams& a, const AppearanceParams& b) {
+    const Rgb ta = (-appearance_render_options(a).marschner.sigma_a).array().exp();
+    const Rgb tb = (-appearance_render_options(b).marschner.sigma_a).array().exp();
+    return double((ta - tb).cwiseAbs().mean());
+  };
+  std::vector<double> nn, chance;
+  for (std::size_t j = 0; j < 10; ++j) {
+    const AppearanceConfiguration c = appearance_configuration(held, int(j % 6));
+    AppearanceParams truth = appearance_sample_params(held, 7 * j);
+    truth.noise = c.noise;
+    const HairImage image = render_appearance_sample(db, f.strands, &f.head, c, truth);
+    const PreparedPhoto photo = as_photo(image, 128, 96);
+    const AppearanceMatches m =
+        matcher.match(hair_color_signature(photo.rgb, photo.mask, db.options.feature), 1);
+    nn.push_back(colour_error(db.samples[m.overall[0].sample].params, truth));
+    double mean = 0;
+    for (const AppearanceSample& s : db.samples) mean += colour_error(s.params, truth);
+    chance.push_back(mean / double(db.samples.size()));
+  }
+  const auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+  };
+  std::printf("held-out fibre colour error: median %.3f, a random sample's %.3f\n", median(nn),
+              median(chance));
+  EXPECT_LT(median(nn), 0.5 * median(chance));
 }
 
 // Sec. 4.3: one gain per channel takes the gray card to 12%.
