@@ -211,7 +211,8 @@ int main(int argc, char** argv) {
       if (ci == 3) photo = degrade(render.color, item), encoding = PhotoEncoding::kSrgb;
       const PreparedPhoto prepared = prepare_appearance_photo(photo, encoding, &mask, std::nullopt,
                                                               std::nullopt, db.options.width,
-                                                              db.options.height);
+                                                              db.options.height,
+                                                              std::size_t(db.options.feature.min_pixels));
       const ColorSignature feature = hair_color_signature(prepared.rgb, prepared.mask, db.options.feature);
       Timer search;
       const AppearanceMatches m = matcher.match(feature, 2);

@@ -20,7 +20,7 @@ check exists 2 'exists: --resume' -- "$HF" appearance build-db "$T/h.data" -o "$
 # A database sample rendered afresh is estimated back exactly (delta 0).
 check render 0 'wrote' -- "$HF" appearance render "$T/db.hfdb" --sample 13 -o "$T/s13.exr" --mask "$T/s13_mask.png"
 check estimate_exact 0 'sample 13, delta 0.000000' -- "$HF" appearance estimate "$T/s13.exr" --db "$T/db.hfdb" \
-  --mask "$T/s13_mask.png" -o "$T/est13.json" --set photo.min_mask_pixels=100
+  --mask "$T/s13_mask.png" -o "$T/est13.json"
 check estimate_json 0 '"render_command": "hairfab render .*--melanin' -- cat "$T/est13.json"
 check estimate_json_note 0 'no gray card' -- cat "$T/est13.json"
 # The render command of the JSON runs as written.
@@ -32,7 +32,7 @@ check render_held_out 0 'wrote' -- "$HF" appearance render "$T/db.hfdb" --params
   --configuration 1 -o "$T/held.png"
 check estimate_refine 0 'estimate: h sample' -- "$HF" appearance estimate "$T/held.png" --db "$T/db.hfdb" \
   --mask-rect 10,4,76,64 -o "$T/held.json" --refine --set refine.max_evaluations=30 --picture "$T/pic.png" \
-  --set photo.min_mask_pixels=100 --top-k 3
+  --top-k 3
 check refine_lower 0 '' -- python3 -c "
 import json,sys
 j = json.load(open(sys.argv[1]))
@@ -46,7 +46,7 @@ check picture 0 '"width": 288' -- "$HF" info --json "$T/pic.png"
 check gen2 0 'wrote' -- "$HF" generate --style wavy --count 600 --points 12 -o "$T/w.data"
 check build2 0 'wrote' -- "$HF" appearance build-db "$T/w.data" --head "$T/head.obj" -o "$T/w.hfdb" "${SMALL[@]}" --samples 8 --configurations 2
 check estimate_two 0 '' -- "$HF" appearance estimate "$T/held.png" --db "$T/db.hfdb" --db "$T/w.hfdb" \
-  --mask-rect 10,4,76,64 -o "$T/two.json" --set photo.min_mask_pixels=100
+  --mask-rect 10,4,76,64 -o "$T/two.json"
 check estimate_two_per 0 '"hairstyle": "w"' -- cat "$T/two.json"
 
 # An interrupted build (SIGINT after 8 s; checkpoints every 5 s and per configuration) resumes to the bytes of an uninterrupted one.
@@ -74,7 +74,7 @@ check bad_rect_text 2 'x,y,width,height' -- "$HF" appearance estimate "$T/held.p
 check bad_few_pixels 2 'hair pixels' -- "$HF" appearance estimate "$T/held.png" --db "$T/db.hfdb" -o "$T/x.json" \
   --mask-rect 0,0,4,4
 check bad_card_outside 2 'gray_card' -- "$HF" appearance estimate "$T/held.png" --db "$T/db.hfdb" -o "$T/x.json" \
-  --mask-rect 10,4,76,64 --gray-card 90,60,20,20 --set photo.min_mask_pixels=100
+  --mask-rect 10,4,76,64 --gray-card 90,60,20,20
 check bad_params 2 'alpha_r_deg' -- "$HF" appearance render "$T/db.hfdb" --params 0.3,0.5,95,13,7,0.6 -o "$T/x.png"
 check bad_params_nan 2 'eumelanin_hat' -- "$HF" appearance render "$T/db.hfdb" --params nan,0.5,9,13,7,0.6 -o "$T/x.png"
 check bad_sample 2 'has 40 samples' -- "$HF" appearance render "$T/db.hfdb" --sample 40 -o "$T/x.png"

@@ -507,7 +507,7 @@ def test_appearance_database_estimate_and_feature(tmp_path, head):
     photo[10:40, 12:52] = (0.5, 0.3, 0.15)
     mask = np.zeros((48, 64), np.float32)
     mask[10:40, 12:52] = 1
-    est = hairfab.estimate_appearance(photo, [str(db)], mask=mask, top_k=3, photo={"min_mask_pixels": 100})
+    est = hairfab.estimate_appearance(photo, [str(db)], mask=mask, top_k=3, photo={"grabcut_iterations": 3})
     assert est["hairstyle"] == "straight" and len(est["top_k"]) == 3
     assert est["top_k"][0]["distance"] <= est["top_k"][1]["distance"]
     assert "--melanin" in est["render_command"]

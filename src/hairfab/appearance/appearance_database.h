@@ -88,9 +88,9 @@ struct AppearanceDatabaseOptions {
        .ref = "Bonneel et al. 2009 sec. 4.3: 640x480"});
     v("samples_per_pixel", s.samples_per_pixel,
       {.min = 1, .max = 64,
-       .help = "camera rays per pixel (the feature is a colour distribution: 2 antialias it "
-               "enough; see docs/appearance.md)",
-       .ref = "ours", .flag = "spp"});
+       .help = "camera rays per pixel: the feature depends on it (docs/appearance.md); photos "
+               "must be matched against databases of one spp",
+       .ref = "ours: 2 keeps 5,000 samples at 640x480 within 15 minutes on 2 cores", .flag = "spp"});
     v("illumination_scale", s.illumination_scale,
       {.min = 0, .min_exclusive = true,
        .help = "s, the exposure of every render (cross-validated over {0.6 ... 1.4})",

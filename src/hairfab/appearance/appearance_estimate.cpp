@@ -50,7 +50,8 @@ PreparedPhoto prepare_appearance_photo(const Image& photo, PhotoEncoding encodin
                                        const Image* mask,
                                        const std::optional<PixelRect>& mask_rect,
                                        const std::optional<PixelRect>& gray_card, int width,
-                                       int height, const PhotoPreprocessOptions& options) {
+                                       int height, std::size_t min_mask_pixels,
+                                       const PhotoPreprocessOptions& options) {
   options.validate();
   if (photo.empty() || (photo.channels != 3 && photo.channels != 4))
     throw InvalidArgument("photo", "must be an RGB image", InvalidArgument::kSentence);
@@ -156,11 +157,11 @@ PreparedPhoto prepare_appearance_photo(const Image& photo, PhotoEncoding encodin
     v = v > 0.5f ? 1.f : 0.f;
     out.mask_pixels += v > 0.f;
   }
-  if (out.mask_pixels < std::size_t(options.min_mask_pixels))
+  if (out.mask_pixels < min_mask_pixels)
     throw InvalidArgument("mask",
                           "selects " + std::to_string(out.mask_pixels) + " hair pixels at " +
                               std::to_string(width) + "x" + std::to_string(height) +
-                              ", fewer than " + std::to_string(options.min_mask_pixels) +
+                              ", fewer than " + std::to_string(min_mask_pixels) +
                               ": the mask must cover the hair",
                           InvalidArgument::kSentence);
   return out;
@@ -382,7 +383,8 @@ AppearanceEstimate estimate_appearance(std::span<const AppearanceDatabase> datab
   Timer t;
   out.photo = prepare_appearance_photo(*request.photo, request.encoding, request.mask,
                                        request.mask_rect, request.gray_card, first.width,
-                                       first.height, request.photo_options);
+                                       first.height, std::size_t(first.feature.min_pixels),
+                                       request.photo_options);
   out.report.add_stage("prepare", t.seconds());
   t.reset();
   out.feature = hair_color_signature(out.photo.rgb, out.photo.mask, first.feature);

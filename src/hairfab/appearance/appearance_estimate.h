@@ -33,7 +33,6 @@ struct PhotoPreprocessOptions {
   float saturated_level = 0.98f;
   float max_saturated_fraction = 0.05f;
   int grabcut_iterations = 5;
-  int min_mask_pixels = 500;
 
   template <class Self, class V>
   static void fields(Self& s, V& v) {
@@ -54,11 +53,6 @@ struct PhotoPreprocessOptions {
        .help = "GrabCut iterations of the --mask-rect segmentation",
        .ref = "ours: OpenCV's GrabCut replaces the paper's hand segmentation; 5 as OpenCV's "
               "sample"});
-    v("min_mask_pixels", s.min_mask_pixels,
-      {.min = 1,
-       .help = "hair masks with fewer pixels (after resizing) are refused: a colour "
-               "distribution of 50 clusters needs thousands of pixels",
-       .ref = "ours"});
   }
   void validate() const;
 };
@@ -82,12 +76,14 @@ enum class PhotoEncoding { kSrgb, kLinear };
 // gray_card: the card's rectangle (optional: without it no white balance or
 // exposure step, and the result says so). Throws InvalidArgument with one
 // clear sentence for: sizes that differ, rectangles outside the photo, a
-// saturated or black card, a mask with fewer than min_mask_pixels, NaN pixels.
+// saturated or black card, a mask with fewer than min_mask_pixels after
+// resizing (the database's feature.min_pixels), NaN pixels.
 PreparedPhoto prepare_appearance_photo(const Image& photo, PhotoEncoding encoding,
                                        const Image* mask,
                                        const std::optional<PixelRect>& mask_rect,
                                        const std::optional<PixelRect>& gray_card, int width,
-                                       int height, const PhotoPreprocessOptions& options = {});
+                                       int height, std::size_t min_mask_pixels,
+                                       const PhotoPreprocessOptions& options = {});
 
 struct AppearanceMatch {
   std::size_t database = 0;  // index into the matcher's databases

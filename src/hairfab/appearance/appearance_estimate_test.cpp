@@ -38,17 +38,14 @@ struct Fixture {
   }
 };
 
-PhotoPreprocessOptions small_photo_options() {
-  PhotoPreprocessOptions o;
-  o.min_mask_pixels = 100;  // the test renders are 64x48
-  return o;
-}
+// The test renders are small: masks of 100 pixels are enough.
+constexpr std::size_t kMinMaskPixels = 100;
 
 // A render as a photo: linear radiance and the database's mask rule.
 PreparedPhoto as_photo(const HairImage& image, int width, int height) {
   const Image mask = appearance_render_mask(image);
   return prepare_appearance_photo(image.color, PhotoEncoding::kLinear, &mask, std::nullopt,
-                                  std::nullopt, width, height, small_photo_options());
+                                  std::nullopt, width, height, kMinMaskPixels);
 }
 
 // Issue 13: estimation on a render made with database parameters returns
@@ -204,7 +201,7 @@ TEST(AppearancePhoto, GrayCardWhiteBalancesAndExposes) {
   for (int y = 60; y < 150; ++y)
     for (int x = 60; x < 200; ++x) mask.at(x, y) = 1.f;
   const PreparedPhoto p = prepare_appearance_photo(photo, PhotoEncoding::kSrgb, &mask, std::nullopt,
-                                                   PixelRect{5, 5, 40, 40}, 100, 75);
+                                                   PixelRect{5, 5, 40, 40}, 100, 75, kMinMaskPixels);
   EXPECT_TRUE(p.gray_card);
   EXPECT_EQ(p.rgb.width, 100);
   EXPECT_EQ(p.rgb.height, 75);
@@ -215,7 +212,8 @@ TEST(AppearancePhoto, GrayCardWhiteBalancesAndExposes) {
   EXPECT_NEAR(double(p.mask_pixels), 70.0 * 45, 100);
   // Without a card the photo is only resized.
   const PreparedPhoto raw =
-      prepare_appearance_photo(photo, PhotoEncoding::kSrgb, &mask, std::nullopt, std::nullopt, 100, 75);
+      prepare_appearance_photo(photo, PhotoEncoding::kSrgb, &mask, std::nullopt, std::nullopt, 100, 75,
+                               kMinMaskPixels);
   EXPECT_FALSE(raw.gray_card);
   EXPECT_NEAR(raw.rgb.at(10, 10, 0), cast[0] * 0.4f, 0.01f);
 }
@@ -239,7 +237,7 @@ TEST(AppearancePhoto, GrabCutSegmentsTheHairInsideTheRectangle) {
     }
   const PreparedPhoto p = prepare_appearance_photo(photo, PhotoEncoding::kSrgb, nullptr,
                                                    PixelRect{25, 15, 110, 90}, std::nullopt, w, h,
-                                                   small_photo_options());
+                                                   kMinMaskPixels);
   std::size_t both = 0, either = 0;
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
@@ -265,7 +263,7 @@ TEST(AppearancePhoto, RefusesBadInputWithOneSentence) {
   const auto prep = [&](const Image& ph, const Image* m, std::optional<PixelRect> rect,
                         std::optional<PixelRect> card) {
     return prepare_appearance_photo(ph, PhotoEncoding::kSrgb, m, rect, card, 64, 48,
-                                    small_photo_options());
+                                    kMinMaskPixels);
   };
   Image small_mask(50, 40, 1, 1.f);
   refuses([&] { prep(photo, &small_mask, {}, {}); }, "same size");
