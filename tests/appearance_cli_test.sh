@@ -49,9 +49,14 @@ check estimate_two 0 '' -- "$HF" appearance estimate "$T/held.png" --db "$T/db.h
   --mask-rect 10,4,76,64 -o "$T/two.json"
 check estimate_two_per 0 '"hairstyle": "w"' -- cat "$T/two.json"
 
-# An interrupted build (SIGINT after 8 s; checkpoints every 5 s and per configuration) resumes to the bytes of an uninterrupted one.
-timeout -s INT 8 "$HF" appearance build-db "$T/h.data" --head "$T/head.obj" -o "$T/part.hfdb" "${SMALL[@]}" \
-  --samples 120 --configurations 6 >/dev/null 2>&1
+# An interrupted build resumes to the bytes of an uninterrupted one: SIGTERM
+# as soon as the first checkpoint (the end of the first configuration) is on disk.
+"$HF" appearance build-db "$T/h.data" --head "$T/head.obj" -o "$T/part.hfdb" "${SMALL[@]}" \
+  --samples 120 --configurations 6 >/dev/null 2>&1 &
+pid=$!
+for _ in $(seq 1 1200); do [ -f "$T/part.hfdb" ] && break; sleep 0.05; done
+kill -TERM "$pid" 2>/dev/null
+wait "$pid"
 check part_incomplete 0 'incomplete' -- "$HF" appearance info "$T/part.hfdb"
 check resume 0 'wrote .*120 samples' -- "$HF" appearance build-db "$T/h.data" --head "$T/head.obj" -o "$T/part.hfdb" --resume
 check whole 0 'wrote' -- "$HF" appearance build-db "$T/h.data" --head "$T/head.obj" -o "$T/whole.hfdb" "${SMALL[@]}" \

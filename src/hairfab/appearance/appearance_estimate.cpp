@@ -6,7 +6,10 @@
 #include <limits>
 #include <numeric>
 
+#include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
+
+#include "hairfab/core/color_space.h"
 
 #include "hairfab/appearance/earth_movers_distance.h"
 #include "hairfab/appearance/signature_search.h"
@@ -35,6 +38,52 @@ void check_rect(const PixelRect& r, const Image& photo, const std::string& optio
                               std::to_string(photo.width) + "x" + std::to_string(photo.height) +
                               " photo",
                           InvalidArgument::kSentence);
+}
+
+// GrabCut's smoothness term keeps the background seen between strands at
+// the fringe of the hair. Ours: a foreground pixel whose Lab colour is
+// nearer one of the background's k-means centres than any of the
+// foreground's is dropped (k = `clusters` each, on at most 20,000 pixels).
+void drop_background_coloured(const Image& rgb, cv::Mat& hair, int clusters) {
+  const auto lab_rows = [&](bool foreground) {
+    std::vector<cv::Vec3f> rows;
+    const std::size_t n = std::size_t(rgb.width) * rgb.height;
+    std::size_t count = 0;
+    for (std::size_t p = 0; p < n; ++p) count += (hair.data[p] != 0) == foreground;
+    const std::size_t stride = std::max<std::size_t>(1, count / 20000);
+    for (std::size_t p = 0, k = 0; p < n; ++p)
+      if ((hair.data[p] != 0) == foreground && k++ % stride == 0) {
+        const Eigen::Vector3f lab = linear_rgb_to_lab(
+            Eigen::Vector3f(rgb.data[3 * p], rgb.data[3 * p + 1], rgb.data[3 * p + 2]).cwiseMin(1.f));
+        rows.emplace_back(lab[0], lab[1], lab[2]);
+      }
+    return rows;
+  };
+  const auto centres = [&](std::vector<cv::Vec3f> rows) {
+    cv::Mat labels, c;
+    if (int(rows.size()) < clusters) return c;
+    cv::setRNGSeed(1);  // deterministic k-means++ draws
+    cv::kmeans(cv::Mat(rows).reshape(1), clusters, labels,
+               cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 20, 0.1), 1,
+               cv::KMEANS_PP_CENTERS, c);
+    return c;
+  };
+  const cv::Mat fg = centres(lab_rows(true)), bg = centres(lab_rows(false));
+  if (fg.empty() || bg.empty()) return;
+  const auto nearest = [](const cv::Mat& c, const Eigen::Vector3f& lab) {
+    float best = INFINITY;
+    for (int k = 0; k < c.rows; ++k)
+      best = std::min(best, float(std::pow(c.at<float>(k, 0) - lab[0], 2) +
+                                  std::pow(c.at<float>(k, 1) - lab[1], 2) +
+                                  std::pow(c.at<float>(k, 2) - lab[2], 2)));
+    return best;
+  };
+  for (std::size_t p = 0, n = std::size_t(rgb.width) * rgb.height; p < n; ++p) {
+    if (!hair.data[p]) continue;
+    const Eigen::Vector3f lab = linear_rgb_to_lab(
+        Eigen::Vector3f(rgb.data[3 * p], rgb.data[3 * p + 1], rgb.data[3 * p + 2]).cwiseMin(1.f));
+    if (nearest(bg, lab) < nearest(fg, lab)) hair.data[p] = 0;
+  }
 }
 
 cv::Mat as_mat(Image& image) {
@@ -132,26 +181,35 @@ PreparedPhoto prepare_appearance_photo(const Image& photo, PhotoEncoding encodin
     cv::Mat dst(height, width, CV_32F, out.mask.data.data());
     cv::resize(as_mat(m), dst, dst.size(), 0, 0, cv::INTER_NEAREST);
   } else {
-    // GrabCut on the resized photo (8-bit sRGB, as OpenCV expects), seeded by
-    // the rectangle: everything outside is background.
-    cv::Mat bgr(height, width, CV_8UC3);
+    // GrabCut (8-bit sRGB BGR, as OpenCV expects) seeded by the rectangle,
+    // everything outside it background, on the photo shrunk so that its
+    // longer side is at most grabcut_max_side (its time grows with the
+    // pixels); the labels are scaled back up and eroded 3x3 like the
+    // database's mask, which drops the fringe where hair and background mix.
+    const double shrink = std::min(
+        1.0, double(options.grabcut_max_side) / double(std::max(width, height)));
+    const int gw = std::max(8, int(std::lround(width * shrink)));
+    const int gh = std::max(8, int(std::lround(height * shrink)));
+    cv::Mat srgb(height, width, CV_8UC3), small;
     for (int y = 0; y < height; ++y)
       for (int x = 0; x < width; ++x)
         for (int c = 0; c < 3; ++c)
-          bgr.at<cv::Vec3b>(y, x)[2 - c] = cv::saturate_cast<std::uint8_t>(
+          srgb.at<cv::Vec3b>(y, x)[2 - c] = cv::saturate_cast<std::uint8_t>(
               255.f * linear_to_srgb(std::min(out.rgb.at(x, y, c), 1.f)));
-    const double sx = double(width) / photo.width, sy = double(height) / photo.height;
+    cv::resize(srgb, small, cv::Size(gw, gh), 0, 0, cv::INTER_AREA);
+    const double sx = double(gw) / photo.width, sy = double(gh) / photo.height;
     cv::Rect rect(int(std::floor(mask_rect->x * sx)), int(std::floor(mask_rect->y * sy)),
                   std::max(1, int(std::lround(mask_rect->width * sx))),
                   std::max(1, int(std::lround(mask_rect->height * sy))));
-    rect &= cv::Rect(0, 0, width, height);
-    cv::Mat labels(height, width, CV_8U, cv::Scalar(cv::GC_BGD)), bgd, fgd;
-    cv::grabCut(bgr, labels, rect, bgd, fgd, options.grabcut_iterations, cv::GC_INIT_WITH_RECT);
+    rect &= cv::Rect(0, 0, gw, gh);
+    cv::Mat labels(gh, gw, CV_8U, cv::Scalar(cv::GC_BGD)), bgd, fgd;
+    cv::grabCut(small, labels, rect, bgd, fgd, options.grabcut_iterations, cv::GC_INIT_WITH_RECT);
+    cv::Mat hair = (labels == cv::GC_FGD) | (labels == cv::GC_PR_FGD), full;
+    cv::resize(hair, full, cv::Size(width, height), 0, 0, cv::INTER_NEAREST);
+    cv::erode(full, full, cv::Mat::ones(3, 3, CV_8U));
+    drop_background_coloured(out.rgb, full, options.background_clusters);
     for (int y = 0; y < height; ++y)
-      for (int x = 0; x < width; ++x) {
-        const auto l = labels.at<std::uint8_t>(y, x);
-        out.mask.at(x, y) = (l == cv::GC_FGD || l == cv::GC_PR_FGD) ? 1.f : 0.f;
-      }
+      for (int x = 0; x < width; ++x) out.mask.at(x, y) = full.at<std::uint8_t>(y, x) ? 1.f : 0.f;
   }
   for (float& v : out.mask.data) {
     v = v > 0.5f ? 1.f : 0.f;

@@ -33,6 +33,8 @@ struct PhotoPreprocessOptions {
   float saturated_level = 0.98f;
   float max_saturated_fraction = 0.05f;
   int grabcut_iterations = 5;
+  int grabcut_max_side = 320;
+  int background_clusters = 5;
 
   template <class Self, class V>
   static void fields(Self& s, V& v) {
@@ -53,6 +55,16 @@ struct PhotoPreprocessOptions {
        .help = "GrabCut iterations of the --mask-rect segmentation",
        .ref = "ours: OpenCV's GrabCut replaces the paper's hand segmentation; 5 as OpenCV's "
               "sample"});
+    v("grabcut_max_side", s.grabcut_max_side,
+      {.min = 16, .max = 8192, .unit = "px",
+       .help = "GrabCut runs on the photo shrunk to this longer side (its time grows with the "
+               "pixels), the mask is scaled back",
+       .ref = "ours: 0.2 s at 320x240 against 3-8 s at 640x480"});
+    v("background_clusters", s.background_clusters,
+      {.min = 1, .max = 64,
+       .help = "after GrabCut, a hair pixel nearer (in Lab) one of this many background colour "
+               "centres than any hair centre is dropped: the background between strands",
+       .ref = "ours"});
   }
   void validate() const;
 };

@@ -238,14 +238,17 @@ TEST(AppearancePhoto, GrabCutSegmentsTheHairInsideTheRectangle) {
   const PreparedPhoto p = prepare_appearance_photo(photo, PhotoEncoding::kSrgb, nullptr,
                                                    PixelRect{25, 15, 110, 90}, std::nullopt, w, h,
                                                    kMinMaskPixels);
-  std::size_t both = 0, either = 0;
+  std::size_t both = 0, masked = 0;
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       const bool a = truth[std::size_t(y) * w + x], b = p.mask.at(x, y) > 0.5f;
       both += a && b;
-      either += a || b;
+      masked += b;
     }
-  EXPECT_GT(double(both) / double(either), 0.9) << "IoU of the GrabCut mask";
+  // The mask is the blob's inside: nearly no background (precision), and
+  // most of the blob once the 3x3 erosion has taken its rim (recall).
+  EXPECT_GT(double(both) / double(masked), 0.98) << "precision of the GrabCut mask";
+  EXPECT_GT(double(both) / double(blob), 0.8) << "recall of the GrabCut mask";
   EXPECT_GT(blob, 1000u);
 }
 
