@@ -156,12 +156,14 @@ int main(int argc, char** argv) {
     Timer t;
     build_appearance_database(db, hair, &head, {}, &report);
     build_seconds = t.seconds();
-    std::printf("build: %d samples in %.1f s (trace %.1f s, shade %.1f s, feature %.1f s): "
-                "%.1f ms per sample, 5000 samples in %.1f min\n",
-                db.options.samples, build_seconds, report.stage_seconds("trace"),
-                report.stage_seconds("shade"), report.stage_seconds("feature"),
-                1e3 * build_seconds / db.options.samples,
-                build_seconds / db.options.samples * 5000 / 60);
+    // 5,000 samples: the traces of 24 configurations and 5,000 shades and features.
+    const double per_trace = report.stage_seconds("trace") / double(report.counter("configurations_traced"));
+    const double per_sample =
+        (report.stage_seconds("shade") + report.stage_seconds("feature")) / db.options.samples;
+    std::printf("build: %d samples, %lld configurations in %.1f s (trace %.2f s per configuration, "
+                "shade + feature %.1f ms per sample): 5000 samples, 24 configurations in %.1f min\n",
+                db.options.samples, (long long)report.counter("configurations_traced"), build_seconds,
+                per_trace, 1e3 * per_sample, (24 * per_trace + 5000 * per_sample) / 60);
     if (!args.db.empty()) write_appearance_database(db, args.db);
   }
   const std::vector<AppearanceDatabase> dbs{db};
@@ -190,7 +192,7 @@ int main(int argc, char** argv) {
   ColorSignature first_feature;
   AppearanceMatch first_match;
   Progress progress("held-out photos", std::uint64_t(4 * args.held_out));
-  for (int ci = 0; ci < 4; ++ci) {
+  for (int ci = 0; ci < 4 && args.held_out > 0; ++ci) {
     std::vector<double> mel, col, lob, noi, delta, rcol, rlob, rdelta;
     for (int j = 0; j < args.held_out; ++j) {
       const std::size_t item = std::size_t(1000 * (ci + 1) + j);
