@@ -51,7 +51,8 @@ Command make_mvs_command() {
             app.add_option("capture", o->capture, "Capture folder: sparse/0 (COLMAP text or binary), images/, masks/")
                 ->required();
             app.add_option("-o,--output", o->output,
-                           "Output folder: orientation/*.exr, depth/*.exr (fused), depth_raw/*.exr, points.ply, mesh.ply")
+                           "Output folder: orientation/*.exr, depth/*.exr (fused), depth_raw/*.exr, points.ply, mesh.ply (the "
+                           "Poisson template of the points fitted to the depth maps)")
                 ->required();
             app.add_option("--masks", o->masks, "Hair masks folder (default: CAPTURE/masks)");
             app.add_option("--views", o->views, "Only these views (comma-separated indices; default all)");
@@ -59,7 +60,9 @@ Command make_mvs_command() {
             app.add_option("--truth", o->truth, "Score against this synthetic capture's truth (hairfab capture's folder)");
             app.add_option("--oracle", o->oracle,
                            "Use this capture's truth orientation maps instead of the filter bank (evaluation)");
-            app.add_option("--ablate", o->ablate, "none, noagg (no aggregation), norefine, onelevel")
+            app.add_option("--ablate", o->ablate,
+                           "none, noagg (no aggregation), norefine, onelevel, notemplate (mesh.ply: the Poisson "
+                           "template, not fitted)")
                 ->capture_default_str();
             app.add_option("--report", o->report, "Write stage times, counts and metrics (JSON)");
             app.add_flag("--grow-strands", o->grow,
@@ -75,8 +78,10 @@ Command make_mvs_command() {
               if (o->ablate == "noagg") o->settings.depth.aggregation.enabled = false;
               else if (o->ablate == "norefine") o->settings.depth.refinement.enabled = false;
               else if (o->ablate == "onelevel") o->settings.orientation.levels = 1;
+              else if (o->ablate == "notemplate") o->settings.template_fit.enabled = false;
               else if (o->ablate != "none")
-                throw InvalidArgument("--ablate", "must be none, noagg, norefine or onelevel, got '" + o->ablate + "'");
+                throw InvalidArgument("--ablate", "must be none, noagg, norefine, onelevel or notemplate, got '" +
+                                                      o->ablate + "'");
               if (o->grow && o->head.empty())
                 throw InvalidArgument("--grow-strands", "needs --head HEAD_MESH (the scalp the strands grow from)");
               if (!o->grow && !o->head.empty())
@@ -132,11 +137,14 @@ Command make_mvs_command() {
                 char line[512];
                 std::snprintf(line, sizeof line,
                               "truth: depth mean %.2f median %.2f mm (coverage %.0f %%; before fusion %.2f / %.2f mm); points median %.2f mm, "
-                              "completeness 5 mm %.0f %%; direction median %.1f deg; 2D within 10 deg %.0f %%",
+                              "completeness 5 mm %.0f %%; direction median %.1f deg; 2D within 10 deg %.0f %%; "
+                              "mesh depth mean %.2f median %.2f mm (coverage %.0f %%)",
                               r.metric("depth.mean_mm"), r.metric("depth.median_mm"), 100 * r.metric("depth.coverage"),
                               r.metric("depth_raw.mean_mm"), r.metric("depth_raw.median_mm"),
                               r.metric("points.median_mm"), 100 * r.metric("completeness.5mm"),
-                              r.metric("direction.median_deg"), 100 * r.metric("orientation.within_10deg"));
+                              r.metric("direction.median_deg"), 100 * r.metric("orientation.within_10deg"),
+                              r.metric("depth_template.mean_mm"), r.metric("depth_template.median_mm"),
+                              100 * r.metric("depth_template.coverage"));
                 say(line);
               }
               if (!o->report.empty()) write_json_file(to_json(result.report), o->report);

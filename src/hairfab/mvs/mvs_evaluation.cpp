@@ -7,9 +7,49 @@
 #include "hairfab/io/image_io.h"
 #include "hairfab/io/strand_io.h"
 #include "hairfab/mvs/mvs_metrics.h"
+#include "hairfab/mvs/template_fit.h"
+#include "hairfab/spatial/mesh_distance.h"
+#include "hairfab/spatial/ray_caster.h"
 #include "hairfab/util/error.h"
+#include "hairfab/util/parallel.h"
 
 namespace hairfab {
+namespace {
+
+// The metrics of a mesh (header), keys `depth_NAME.*` and `NAME.*`.
+void score_mesh(Report& report, const std::string& name, const TriMesh& mesh, const std::vector<Camera>& cameras,
+                const std::vector<Image>& truth_depths, const StrandDistance& strands,
+                const std::vector<OrientedSample>& surface, double mm_per_unit) {
+  const RayCaster caster(mesh);
+  std::vector<double> errors;
+  std::size_t truth_pixels = 0, covered = 0;
+  for (std::size_t k = 0; k < cameras.size(); ++k) {
+    const auto [t, c] = depth_errors(render_mesh_depth(caster, cameras[k]), truth_depths[k], mm_per_unit, errors);
+    truth_pixels += t, covered += c;
+  }
+  const ErrorSummary depth = summarize_errors(std::move(errors));
+  report.set_metric("depth_" + name + ".mean_mm", depth.mean);
+  report.set_metric("depth_" + name + ".median_mm", depth.median);
+  report.set_metric("depth_" + name + ".coverage", truth_pixels ? double(covered) / double(truth_pixels) : 0.0);
+  std::vector<double> vertex(mesh.num_vertices());
+  parallel_for(0, vertex.size(), [&](std::size_t i) { vertex[i] = strands.distance(mesh.positions[i]) * mm_per_unit; });
+  const ErrorSummary v = summarize_errors(std::move(vertex));
+  report.set_metric(name + ".mean_mm", v.mean);
+  report.set_metric(name + ".median_mm", v.median);
+  report.set_metric(name + ".p90_mm", v.p90);
+  const MeshDistance distance(mesh);
+  std::vector<unsigned char> within2(surface.size()), within5(surface.size());
+  parallel_for(0, surface.size(), [&](std::size_t i) {
+    const auto c = distance.closest_within(surface[i].position, float(5 / mm_per_unit));
+    within5[i] = c.has_value();
+    within2[i] = c && c->distance * mm_per_unit <= 2;
+  });
+  const double count = std::max<std::size_t>(1, surface.size());
+  report.set_metric(name + ".completeness.2mm", double(std::count(within2.begin(), within2.end(), 1)) / count);
+  report.set_metric(name + ".completeness.5mm", double(std::count(within5.begin(), within5.end(), 1)) / count);
+}
+
+}  // namespace
 
 MvsTruth read_mvs_truth(const std::filesystem::path& dir, const Scene& scene, double mm_per_unit) {
   MvsTruth truth;
@@ -91,6 +131,10 @@ void evaluate_mvs(MvsResult& result, const MvsTruth& truth) {
     report.set_metric(std::string(key) + ".recall", pr.recall);
     report.set_metric(std::string(key) + ".f1", pr.f1);
   }
+  if (!result.mesh.faces.empty())
+    score_mesh(report, "template", result.mesh, ref_cameras, ref_truth, strands, surface, truth.mm_per_unit);
+  if (!result.poisson.faces.empty())
+    score_mesh(report, "poisson", result.poisson, ref_cameras, ref_truth, strands, surface, truth.mm_per_unit);
 }
 
 }  // namespace hairfab

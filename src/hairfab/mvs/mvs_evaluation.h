@@ -9,6 +9,17 @@
 //   direction.mean_deg direction.median_deg
 //   orientation.within_10deg orientation.median_deg (the 2D fields)
 //   pr.D_A.precision / .recall / .f1 for (D, A) = (2, 20), (3, 30), (4, 40)
+// and, when the result has a mesh (Luo sec. 4's "final geometry"), the mesh
+// scored like the depth maps: its depth rendered into each reference
+// (template_fit.h's render_mesh_depth) against the truth there, its
+// vertices' distance to the truth strands, and the truth surface's distance
+// to it:
+//   depth_template.mean_mm .median_mm .coverage          the output mesh
+//   template.mean_mm .median_mm .p90_mm                  (the fitted template,
+//   template.completeness.2mm .5mm                        or the Poisson one
+//                                                         without the fit)
+//   depth_poisson.* poisson.*                            the same of the Poisson
+//                                                         template, when the fit ran
 #pragma once
 
 #include <filesystem>

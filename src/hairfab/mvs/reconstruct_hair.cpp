@@ -151,6 +151,7 @@ void MvsOptions::validate() const {
   orientation.validate();
   patchmatch.validate();
   poisson.validate("mvs.poisson");
+  template_fit.validate();
   strands.validate();
 }
 
@@ -363,6 +364,29 @@ MvsResult reconstruct_hair(const MvsInput& in, const MvsOptions& options, const 
     for (const auto& p : result.points) op.points.push_back(p.position), op.normals.push_back(p.normal);
     result.mesh = screened_poisson(op, in.unit, options.poisson);
     report.add_stage("mesh", timer.seconds());
+    if (options.template_fit.enabled) {
+      std::vector<TemplateFitView> views;
+      for (std::size_t i = 0; i < n; ++i)
+        if (!result.depths[i].empty())
+          views.push_back({result.scene.views[i].camera,
+                           options.template_fit.raw_depths ? result.raw_depths[i] : result.depths[i]});
+      TemplateFitStats stats;
+      result.poisson = std::move(result.mesh);
+      result.mesh = fit_template(result.poisson, views, options.template_fit, &stats,
+                                 [&](std::size_t done, std::size_t total) {
+                                   if (progress) progress("template", done, total);
+                                 });
+      report.add_stage("template", stats.seconds);
+      report.set_counter("template.vertices", std::int64_t(stats.vertices));
+      report.set_counter("template.matched", std::int64_t(stats.matched));
+      report.set_metric("template.mean_move", stats.mean_move);
+      for (std::size_t r = 0; r < stats.rounds.size(); ++r)
+        report.add_event("template.round", {{"round", std::int64_t(r)},
+                                            {"stiffness", stats.rounds[r].stiffness},
+                                            {"distance", stats.rounds[r].distance},
+                                            {"matched", std::int64_t(stats.rounds[r].matched)},
+                                            {"mean_move", stats.rounds[r].mean_move}});
+    }
   }
   return result;
 }

@@ -10,14 +10,19 @@
 //      (partial_depth.h: orientation plane sweep, structure-aware
 //      aggregation, alpha-expansion, sub-pixel refinement), or with
 //      method = ncc the PatchMatch NCC baseline (patchmatch_stereo.h);
-//   5. fusion into oriented points (depth_fusion.h) and the screened Poisson
-//      template of them (geometry/poisson.h; Luo's template fitting after
-//      Li et al. 2009 is not done: the template is the output mesh).
+//   5. fusion into oriented points (depth_fusion.h), the screened Poisson
+//      template of them (geometry/poisson.h) and its progressive fit to the
+//      depth maps (template_fit.h, Luo sec. 4 after Li et al. 2009): the
+//      fitted template is the output mesh.
 //
 // Report: stages orientation, hull, groups, depth (per reference), fusion,
-// mesh; counters views, references, skipped_groups, points; events
+// mesh, template; counters views, references, skipped_groups, points,
+// template.vertices, template.matched (vertices with a correspondence in the
+// last step); metric template.mean_move (mean vertex move, the capture's
+// unit); events
 //   group.skipped   (reference, reason: no_neighbours | narrow_span | empty_mask | flat)
 //   group.depth     (reference, near, far, pixels, seconds) per depth map
+//   template.round  (round, stiffness, distance, matched, mean_move) per fitting round
 #pragma once
 
 #include <cstdint>
@@ -35,6 +40,7 @@
 #include "hairfab/mvs/grow_strands.h"
 #include "hairfab/mvs/partial_depth.h"
 #include "hairfab/mvs/patchmatch_stereo.h"
+#include "hairfab/mvs/template_fit.h"
 #include "hairfab/mvs/view_groups.h"
 #include "hairfab/mvs/visual_hull.h"
 #include "hairfab/orient/orientation_field.h"
@@ -64,6 +70,7 @@ struct MvsOptions {
   PatchMatchOptions patchmatch;
   FusionOptions fusion;
   PoissonOptions poisson;
+  TemplateFitOptions template_fit;  // "template.*" (a C++ keyword as a member name)
   GrowStrandsOptions strands;  // --grow-strands (grow_strands.h)
 
   template <class Self, class V>
@@ -75,7 +82,7 @@ struct MvsOptions {
     v("far", s.far, {.min = 0, .help = "farthest depth of every sweep"});
     v("max_pixels", s.max_pixels, {.min = 1, .help = "refuse photos larger than this after scaling (memory cap)",
                                    .ref = "ours: 4 Mpx, about 2.5 GB of cost volume at 128 labels"});
-    v("mesh", s.mesh, {.help = "screened Poisson mesh of the points"});
+    v("mesh", s.mesh, {.help = "the mesh: the screened Poisson template of the points, fitted to the depth maps"});
     v("orientation", s.orientation);
     v("hull", s.hull);
     v("groups", s.groups);
@@ -83,6 +90,7 @@ struct MvsOptions {
     v("patchmatch", s.patchmatch);
     v("fusion", s.fusion);
     v("poisson", s.poisson);
+    v("template", s.template_fit);
     v("strands", s.strands);
   }
   void validate() const;
@@ -112,7 +120,8 @@ struct MvsResult {
   std::vector<MvsGroupResult> groups;
   std::vector<HairPoint> points;
   FusionStats fusion;
-  TriMesh mesh;
+  TriMesh mesh;                       // the fitted template (the Poisson one when template.enabled is off)
+  TriMesh poisson;                    // the Poisson template before fitting; empty when the fit did not run
   Report report;
 };
 
