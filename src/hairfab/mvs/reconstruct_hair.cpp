@@ -380,6 +380,7 @@ MvsResult reconstruct_hair(const MvsInput& in, const MvsOptions& options, const 
       report.set_counter("template.vertices", std::int64_t(stats.vertices));
       report.set_counter("template.matched", std::int64_t(stats.matched));
       report.set_metric("template.mean_move", stats.mean_move);
+      report.set_metric("template.flipped_area", stats.flipped_area);
       for (std::size_t r = 0; r < stats.rounds.size(); ++r)
         report.add_event("template.round", {{"round", std::int64_t(r)},
                                             {"stiffness", stats.rounds[r].stiffness},

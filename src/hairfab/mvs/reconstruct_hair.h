@@ -18,8 +18,9 @@
 // Report: stages orientation, hull, groups, depth (per reference), fusion,
 // mesh, template; counters views, references, skipped_groups, points,
 // template.vertices, template.matched (vertices with a correspondence in the
-// last step); metric template.mean_move (mean vertex move, the capture's
-// unit); events
+// last step); metrics template.mean_move (mean vertex move, the capture's
+// unit), template.flipped_area (share of the template's area turned over);
+// events
 //   group.skipped   (reference, reason: no_neighbours | narrow_span | empty_mask | flat)
 //   group.depth     (reference, near, far, pixels, seconds) per depth map
 //   template.round  (round, stiffness, distance, matched, mean_move) per fitting round

@@ -203,6 +203,13 @@ TriMesh fit_template(const TriMesh& template_mesh, const std::vector<TemplateFit
   double move = 0;
   for (std::size_t i = 0; i < n; ++i) move += (mesh.positions[i] - template_mesh.positions[i]).norm();
   s.mean_move = move / double(n);
+  double area = 0, flipped = 0;
+  for (std::size_t f = 0; f < mesh.num_faces(); ++f) {
+    const Vec3f before = template_mesh.face_normal(f);
+    area += before.norm();
+    if (mesh.face_normal(f).dot(before) <= 0) flipped += before.norm();
+  }
+  s.flipped_area = area > 0 ? flipped / area : 0.0;
   if (template_mesh.normals.empty()) mesh.normals.clear();
   else mesh.compute_vertex_normals();
   s.seconds = timer.seconds();

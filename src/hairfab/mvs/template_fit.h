@@ -51,11 +51,11 @@ class RayCaster;
 
 struct TemplateFitOptions {
   bool enabled = true;
-  bool raw_depths = false;
+  bool raw_depths = true;
   int rounds = 4;
-  int iterations = 2;
-  double stiffness_start = 100, stiffness_end = 1;
-  double distance_start = 0.03, distance_end = 0.008;
+  int iterations = 1;
+  double stiffness_start = 3000, stiffness_end = 300;
+  double distance_start = 0.05, distance_end = 0.01;
   int window_px = 2;
   int min_views = 1;
   double regularization = 1e-3;
@@ -66,26 +66,29 @@ struct TemplateFitOptions {
                                      "ablation; the Poisson mesh is the output)",
                              .ref = "Luo et al. 2012 sec. 4 after Li et al. 2009"});
     v("raw_depths", s.raw_depths,
-      {.help = "fit the partial depth maps before fusion's consistency check (default: the fused ones)",
-       .ref = "ours: the fused maps, which two references agree on (docs/mvs.md)"});
+      {.help = "fit the partial depth maps before fusion's consistency check (false: the fused ones)",
+       .ref = "ours: on the wavy capture the fused maps (44 % coverage) pull the template off (mesh depth median "
+              "14.5 mm against the Poisson template's 13.4), the raw ones improve it (12.0; docs/mvs.md)"});
     v("rounds", s.rounds, {.min = 1, .max = 20, .help = "coarse-to-fine rounds of stiffness and reach",
                            .ref = "ours: 4 (Li et al. 2009 relax the stiffness over a few rounds)"});
     v("iterations", s.iterations, {.min = 1, .max = 20, .help = "correspondence + solve steps per round",
-                                   .ref = "ours"});
+                                   .ref = "ours: 1; 2 moved the template further into the depth maps' noise "
+                                          "(twice the time, 2 % of its area turned over against 0.6 %)"});
     v("stiffness_start", s.stiffness_start,
-      {.min = 0, .max = 1e6, .min_exclusive = true, .help = "weight w of |L (x - x_prev)|^2 in the first round",
-       .ref = "ours: 100, a displacement spread over about 3 edges"});
+      {.min = 0, .max = 1e8, .min_exclusive = true, .help = "weight w of |L (x - x_prev)|^2 in the first round",
+       .ref = "ours: 3000, a displacement spread over about 7 edges"});
     v("stiffness_end", s.stiffness_end,
-      {.min = 0, .max = 1e6, .min_exclusive = true, .help = "weight w in the last round (<= stiffness_start)",
-       .ref = "ours: 1, detail at the edge length"});
+      {.min = 0, .max = 1e8, .min_exclusive = true, .help = "weight w in the last round (<= stiffness_start)",
+       .ref = "ours: 300 (about 4 edges); lower crumples the template on the depth maps' noise (100 -> 1: "
+              "10 % of its area turned over on the wavy capture)"});
     v("distance_start", s.distance_start,
       {.min = 0, .max = 1, .min_exclusive = true,
        .help = "farthest correspondence in the first round, fraction of the template's bounding-box diagonal",
-       .ref = "ours: 3 % (1.2 cm on a 40 cm diagonal)"});
+       .ref = "ours: 5 % (3 cm on the wavy capture's 61 cm template)"});
     v("distance_end", s.distance_end,
       {.min = 0, .max = 1, .min_exclusive = true,
        .help = "farthest correspondence in the last round (<= distance_start), fraction of the diagonal",
-       .ref = "ours: 0.8 % (3 mm)"});
+       .ref = "ours: 1 % (6 mm)"});
     v("window_px", s.window_px, {.min = 0, .max = 16, .unit = "px",
                                  .help = "correspondence search window radius around a vertex's projection",
                                  .ref = "ours: 5x5 pixels"});
@@ -115,8 +118,9 @@ struct TemplateFitRound {
 struct TemplateFitStats {
   std::vector<TemplateFitRound> rounds;
   std::size_t vertices = 0;
-  std::size_t matched = 0;  // vertices with a target in the last iteration
-  double mean_move = 0;     // mean |x - template| over all vertices, mesh unit
+  std::size_t matched = 0;    // vertices with a target in the last iteration
+  double mean_move = 0;       // mean |x - template| over all vertices, mesh unit
+  double flipped_area = 0;    // share of the template's area whose faces turned over (a crumpled fit)
   double seconds = 0;
 };
 

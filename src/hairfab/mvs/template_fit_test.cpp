@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <random>
 
 #include "hairfab/core/mesh_topology.h"
 #include "hairfab/spatial/mesh_distance.h"
@@ -102,7 +103,7 @@ TEST(TemplateFit, SphereTemplateRecoversAnEllipsoid) {
   const double before = mean_distance(sphere, truth), after = mean_distance(fitted, truth);
   std::printf("ellipsoid: mean distance %.4f -> %.4f (%zu of %zu vertices matched, mean move %.3f, %.2f s)\n",
               before, after, stats.matched, stats.vertices, stats.mean_move, stats.seconds);
-  EXPECT_LT(after, before / 50);  // measured 0.0855 -> 0.0001
+  EXPECT_LT(after, before / 40);  // measured 0.0855 -> 0.0011
   EXPECT_EQ(fitted.faces, sphere.faces);
   EXPECT_EQ(stats.rounds.size(), std::size_t(o.rounds));
   EXPECT_EQ(progress, (std::vector<std::size_t>{1, 2, 3, 4}));
@@ -122,8 +123,17 @@ TEST(TemplateFit, RecoversTheDetailOfABumpySurface) {
   TemplateFitStats stats;
   const TriMesh fitted = fit_template(sphere, views, {}, &stats);
   const double before = mean_distance(sphere, truth), after = mean_distance(fitted, truth);
-  std::printf("bumps: mean distance %.4f -> %.4f (%.2f s)\n", before, after, stats.seconds);
-  EXPECT_LT(after, before / 20);  // measured 0.0233 -> 0.0002
+  // The stiffness trades detail for robustness to noisy depth maps (the
+  // defaults are for the captures'): less of it, on these exact maps, fits
+  // closer still.
+  TemplateFitOptions soft;
+  soft.stiffness_start = 100, soft.stiffness_end = 1;
+  const double after_soft = mean_distance(fit_template(sphere, views, soft), truth);
+  std::printf("bumps: mean distance %.4f -> %.4f, %.4f with less stiffness (%.2f s)\n", before, after, after_soft,
+              stats.seconds);
+  EXPECT_LT(after, before / 8);  // measured 0.0233 -> 0.0016
+  EXPECT_LT(after_soft, after / 3);  // 0.0002
+  EXPECT_EQ(stats.flipped_area, 0.0);
   // The bumps themselves, not only a mean shift: the fitted radius follows
   // the true one.
   double cov = 0, var_true = 0, var_fit = 0;
@@ -134,6 +144,33 @@ TEST(TemplateFit, RecoversTheDetailOfABumpySurface) {
     cov += bump * got, var_true += bump * bump, var_fit += got * got;
   }
   EXPECT_GT(cov / std::sqrt(var_true * var_fit), 0.9);
+}
+
+TEST(TemplateFit, DefaultStiffnessStandsNoisyDepthMaps) {
+  // Per-pixel depth noise of 5 % of the radius, larger than the template's
+  // edges (the captures': 1-2 cm against 2.4 mm): the default stiffness
+  // averages it out, a soft one follows the noise.
+  std::mt19937 rng(3);
+  std::normal_distribution<float> noise(0.f, 0.05f);
+  std::vector<TemplateFitView> views;
+  for (const Camera& c : all_round_cameras(120, 90)) {
+    views.push_back({c, ellipsoid_depth(c)});
+    for (float& d : views.back().depth.data)
+      if (d > 0) d += noise(rng);
+  }
+  const TriMesh sphere = testing::make_icosphere(1.f, 5);
+  const MeshDistance truth(ellipsoid_mesh(6));
+  TemplateFitOptions o;
+  o.distance_start = 0.15;
+  TemplateFitStats stiff, soft;
+  const double after = mean_distance(fit_template(sphere, views, o, &stiff), truth);
+  o.stiffness_start = 10, o.stiffness_end = 0.1;
+  const double after_soft = mean_distance(fit_template(sphere, views, o, &soft), truth);
+  std::printf("noisy ellipsoid: mean distance %.4f -> %.4f (%.1f %% of the area turned over), soft %.4f (%.1f %%)\n",
+              mean_distance(sphere, truth), after, 100 * stiff.flipped_area, after_soft, 100 * soft.flipped_area);
+  EXPECT_LT(after, mean_distance(sphere, truth) / 5);  // measured 0.0854 -> 0.0088
+  EXPECT_LT(after, 0.8 * after_soft);                  // 0.0135
+  EXPECT_EQ(stiff.flipped_area, 0.0);
 }
 
 TEST(TemplateFit, VerticesWithoutDataFollowTheRegulariserSmoothly) {
@@ -189,6 +226,7 @@ TEST(TemplateFit, VerticesWithoutDataFollowTheRegulariserSmoothly) {
   // No face turned over.
   for (std::size_t f = 0; f < sphere.num_faces(); ++f)
     ASSERT_GT(fitted.face_normal(f).dot(sphere.face_normal(f)), 0.f) << "face " << f;
+  EXPECT_EQ(stats.flipped_area, 0.0);
 }
 
 TEST(TemplateFit, WithoutDepthDataTheTemplateStays) {
@@ -219,7 +257,7 @@ TEST(TemplateFit, RefusesBadOptionsAndInput) {
   refused([](TemplateFitOptions& o) { o.rounds = 0; }, "template.rounds");
   refused([](TemplateFitOptions& o) { o.iterations = 100; }, "template.iterations");
   refused([](TemplateFitOptions& o) { o.stiffness_start = 0; }, "template.stiffness_start");
-  refused([](TemplateFitOptions& o) { o.stiffness_end = 1000; }, "template.stiffness_end");
+  refused([](TemplateFitOptions& o) { o.stiffness_end = 5000; }, "template.stiffness_end");
   refused([](TemplateFitOptions& o) { o.distance_end = 0.5; }, "template.distance_end");
   refused([](TemplateFitOptions& o) { o.distance_start = std::nan(""); }, "template.distance_start");
   refused([](TemplateFitOptions& o) { o.window_px = -1; }, "template.window_px");
