@@ -24,6 +24,11 @@ check mvs 0 'wrote .*8 depth maps' -- "$HF" mvs "$T/cap" -o "$T/out" --labels 48
   --grow-strands --head "$T/head.obj" --report "$T/out.json"
 check mvs_report_metrics 0 '"points.median_mm"' -- cat "$T/out.json"
 check mvs_report_stages 0 '"depth.expansion"' -- cat "$T/out.json"
+# mesh.ply is the Poisson template fitted to the depth maps, scored like them.
+check mvs_report_template 0 '"template.round"' -- cat "$T/out.json"
+check mvs_report_template_depth 0 '"depth_template.median_mm"' -- cat "$T/out.json"
+check mvs_report_poisson_depth 0 '"depth_poisson.median_mm"' -- cat "$T/out.json"
+check mvs_help_mesh 0 'fitted to the depth maps' -- "$HF" help mvs
 check mvs_depth_exr 0 '"width": 216' -- "$HF" info --json "$T/out/depth/view_000.exr"
 check mvs_orientation_exr 0 '"channels": 3' -- "$HF" info --json "$T/out/orientation/view_017.exr"
 check mvs_points_ply 0 'element vertex' -- head -c 400 "$T/out/points.ply"
@@ -38,6 +43,10 @@ check mvs_oracle 0 'truth: depth mean' -- "$HF" mvs "$T/cap" -o "$T/oracle" --la
 check mvs_ncc 0 'wrote .*2 depth maps' -- "$HF" mvs "$T/cap" -o "$T/ncc" --method ncc --views 0,1,2,3,4,5,6,7 \
   --set patchmatch.iterations=2
 check mvs_ablate 0 'wrote' -- "$HF" mvs "$T/cap" -o "$T/noagg" --labels 32 --ablate noagg --views 0,1,2,3
+check mvs_notemplate 0 'mesh depth mean' -- "$HF" mvs "$T/cap" -o "$T/notemplate" --labels 32 --ablate notemplate \
+  --views 0,1,2,3 --truth "$T/cap" --report "$T/notemplate.json"
+check mvs_notemplate_report 1 '' -- grep -q '"template.round"' "$T/notemplate.json"
+check mvs_notemplate_mesh 0 'faces +[1-9]' -- "$HF" info "$T/notemplate/mesh.ply"
 # Same input, same bytes.
 check mvs_again 0 'wrote' -- "$HF" mvs "$T/cap" -o "$T/again" --labels 32 --ablate noagg --views 0,1,2,3
 check mvs_deterministic 0 '' -- cmp "$T/noagg/points.ply" "$T/again/points.ply"
@@ -47,6 +56,7 @@ check bad_no_head 2 'needs --head' -- "$HF" mvs "$T/cap" -o "$T/x" --grow-strand
 check bad_range 2 '0 < NEAR < FAR' -- "$HF" mvs "$T/cap" -o "$T/x" --depth-range 5,2
 check bad_range_zero 2 '0 < NEAR < FAR' -- "$HF" mvs "$T/cap" -o "$T/x" --depth-range 0,100
 check bad_range_text 2 'NEAR,FAR' -- "$HF" mvs "$T/cap" -o "$T/x" --depth-range far
+check bad_template 2 'template.stiffness_end' -- "$HF" mvs "$T/cap" -o "$T/x" --set template.stiffness_end=1e7
 check bad_ablate 2 'noagg' -- "$HF" mvs "$T/cap" -o "$T/x" --ablate everything
 check bad_views 2 'not a view index' -- "$HF" mvs "$T/cap" -o "$T/x" --views 0,99
 check bad_one_view 2 'at least 2 views' -- "$HF" mvs "$T/cap" -o "$T/x" --views 3

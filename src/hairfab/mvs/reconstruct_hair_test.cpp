@@ -89,6 +89,39 @@ TEST(ReconstructHair, SameInputSameBytes) {
   }
 }
 
+TEST(ReconstructHair, FitsThePoissonTemplateToTheDepthMaps) {
+  MvsOptions o = fast_options();
+  o.mesh = true;
+  MvsResult r = reconstruct_hair(oracle_input(capture()), o);
+  ASSERT_FALSE(r.poisson.faces.empty());
+  EXPECT_EQ(r.mesh.faces, r.poisson.faces);  // the template deformed, not remeshed
+  EXPECT_NE(r.mesh.positions, r.poisson.positions);
+  EXPECT_GT(r.report.stage_seconds("template"), 0.0);
+  EXPECT_EQ(r.report.counter("template.vertices"), std::int64_t(r.mesh.num_vertices()));
+  EXPECT_GT(r.report.counter("template.matched"), std::int64_t(r.mesh.num_vertices() / 4));
+  EXPECT_EQ(r.report.count_events("template.round"), std::size_t(o.template_fit.rounds));
+  EXPECT_LT(r.report.metric("template.flipped_area"), 0.02);
+  evaluate_mvs(r, truth_of(capture()));
+  const Report& m = r.report;
+  std::printf("oracle 216x144 mesh depth: fitted %.1f / %.1f mm (coverage %.0f %%), Poisson %.1f / %.1f mm (%.0f %%); "
+              "completeness 5 mm %.0f against %.0f %%\n",
+              m.metric("depth_template.mean_mm"), m.metric("depth_template.median_mm"),
+              100 * m.metric("depth_template.coverage"), m.metric("depth_poisson.mean_mm"),
+              m.metric("depth_poisson.median_mm"), 100 * m.metric("depth_poisson.coverage"),
+              100 * m.metric("template.completeness.5mm"), 100 * m.metric("poisson.completeness.5mm"));
+  // At this size the depth maps are no better than the template (31.8
+  // against 31.7 mm); the gain shows at 648x432 (docs/mvs.md). What holds
+  // here: the fit does not spoil the template.
+  EXPECT_LT(m.metric("depth_template.median_mm"), 1.1 * m.metric("depth_poisson.median_mm"));
+  EXPECT_GT(m.metric("depth_template.coverage"), 0.9 * m.metric("depth_poisson.coverage"));
+  // Without the fit the Poisson template is the mesh.
+  o.template_fit.enabled = false;
+  const MvsResult plain = reconstruct_hair(oracle_input(capture()), o);
+  EXPECT_TRUE(plain.poisson.faces.empty());
+  EXPECT_EQ(plain.mesh.positions, r.poisson.positions);
+  EXPECT_EQ(plain.report.stage_seconds("template"), 0.0);
+}
+
 TEST(ReconstructHair, RefusesBadInput) {
   const MvsInput good = oracle_input(capture());
   MvsOptions o = fast_options();
@@ -126,6 +159,11 @@ TEST(ReconstructHair, RefusesBadInput) {
   {
     MvsOptions bad = o;
     bad.max_pixels = 100;
+    EXPECT_THROW(reconstruct_hair(good, bad), InvalidArgument);
+  }
+  {
+    MvsOptions bad = o;
+    bad.template_fit.stiffness_end = 2 * bad.template_fit.stiffness_start;
     EXPECT_THROW(reconstruct_hair(good, bad), InvalidArgument);
   }
   {
