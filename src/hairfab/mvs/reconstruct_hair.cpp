@@ -364,7 +364,13 @@ MvsResult reconstruct_hair(const MvsInput& in, const MvsOptions& options, const 
     for (const auto& p : result.points) op.points.push_back(p.position), op.normals.push_back(p.normal);
     result.mesh = screened_poisson(op, in.unit, options.poisson);
     report.add_stage("mesh", timer.seconds());
-    if (options.template_fit.enabled) {
+    const bool too_large = std::int64_t(result.mesh.num_vertices()) > options.template_fit.max_vertices;
+    if (options.template_fit.enabled && too_large) {
+      report.add_event("template.skipped", {{"vertices", std::int64_t(result.mesh.num_vertices())},
+                                            {"max_vertices", options.template_fit.max_vertices}});
+      log_warning("mvs: the Poisson template has ", result.mesh.num_vertices(),
+                  " vertices, above template.max_vertices: not fitted (lower --poisson-depth)");
+    } else if (options.template_fit.enabled) {
       std::vector<TemplateFitView> views;
       for (std::size_t i = 0; i < n; ++i)
         if (!result.depths[i].empty())

@@ -24,6 +24,7 @@
 //   group.skipped   (reference, reason: no_neighbours | narrow_span | empty_mask | flat)
 //   group.depth     (reference, near, far, pixels, seconds) per depth map
 //   template.round  (round, stiffness, distance, matched, mean_move) per fitting round
+//   template.skipped (vertices, max_vertices): the Poisson template is too large to fit
 #pragma once
 
 #include <cstdint>

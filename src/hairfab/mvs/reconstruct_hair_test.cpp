@@ -120,6 +120,12 @@ TEST(ReconstructHair, FitsThePoissonTemplateToTheDepthMaps) {
   EXPECT_TRUE(plain.poisson.faces.empty());
   EXPECT_EQ(plain.mesh.positions, r.poisson.positions);
   EXPECT_EQ(plain.report.stage_seconds("template"), 0.0);
+  // Too large a template is not fitted (a warning, not a failure).
+  o.template_fit.enabled = true;
+  o.template_fit.max_vertices = 1000;
+  const MvsResult capped = reconstruct_hair(oracle_input(capture()), o);
+  EXPECT_TRUE(capped.report.has_event("template.skipped"));
+  EXPECT_EQ(capped.mesh.positions, r.poisson.positions);
 }
 
 TEST(ReconstructHair, RefusesBadInput) {

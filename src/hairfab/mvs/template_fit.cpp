@@ -139,6 +139,11 @@ TriMesh fit_template(const TriMesh& template_mesh, const std::vector<TemplateFit
   options.validate();
   template_mesh.validate();
   if (template_mesh.faces.empty()) throw InvalidData("template fit: the template mesh has no face");
+  if (std::int64_t(template_mesh.num_vertices()) > options.max_vertices)
+    throw InvalidArgument("template.max_vertices",
+                          "is " + std::to_string(options.max_vertices) + ", the template has " +
+                              std::to_string(template_mesh.num_vertices()) + " vertices",
+                          InvalidArgument::kSentence);
   check_views(views);
   const Timer timer;
   std::vector<const TemplateFitView*> data;

@@ -37,6 +37,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <vector>
 
@@ -59,6 +60,7 @@ struct TemplateFitOptions {
   int window_px = 2;
   int min_views = 1;
   double regularization = 1e-3;
+  std::int64_t max_vertices = 500'000;
 
   template <class Self, class V>
   static void fields(Self& s, V& v) {
@@ -68,7 +70,7 @@ struct TemplateFitOptions {
     v("raw_depths", s.raw_depths,
       {.help = "fit the partial depth maps before fusion's consistency check (false: the fused ones)",
        .ref = "ours: on the wavy capture the fused maps (44 % coverage) pull the template off (mesh depth median "
-              "14.5 mm against the Poisson template's 13.4), the raw ones improve it (12.0; docs/mvs.md)"});
+              "14.7 mm against the Poisson template's 13.4), the raw ones improve it (12.0; docs/mvs.md)"});
     v("rounds", s.rounds, {.min = 1, .max = 20, .help = "coarse-to-fine rounds of stiffness and reach",
                            .ref = "ours: 4 (Li et al. 2009 relax the stiffness over a few rounds)"});
     v("iterations", s.iterations, {.min = 1, .max = 20, .help = "correspondence + solve steps per round",
@@ -97,6 +99,9 @@ struct TemplateFitOptions {
     v("regularization", s.regularization,
       {.min = 0, .max = 1, .min_exclusive = true, .help = "eps of eps |x - x_prev|^2 (keeps parts without data in place)",
        .ref = "ours"});
+    v("max_vertices", s.max_vertices,
+      {.min = 1, .max = 100'000'000, .help = "refuse templates with more vertices (the Cholesky factor's memory)",
+       .ref = "ours: the factor of a 216k-vertex Poisson mesh holds 35M entries (0.4 GB); 500k is about 1.5 GB"});
   }
   // The ranges, and start >= end for the stiffness and the distance.
   void validate() const;
@@ -130,8 +135,9 @@ using TemplateFitProgress = std::function<void(std::size_t, std::size_t)>;
 // The template deformed onto the depth maps: the same faces and
 // attributes, the positions moved (normals recomputed when the template had
 // them). Views without a depth map (empty) are skipped. Throws
-// InvalidArgument for bad options, a depth map that is not its camera's
-// size, has more than one channel or a non-finite or negative depth;
+// InvalidArgument for bad options, a template above max_vertices, a depth
+// map that is not its camera's size, has more than one channel or a
+// non-finite or negative depth;
 // InvalidData for an invalid template or one without faces.
 TriMesh fit_template(const TriMesh& template_mesh, const std::vector<TemplateFitView>& views,
                      const TemplateFitOptions& options = {}, TemplateFitStats* stats = nullptr,

@@ -262,6 +262,7 @@ TEST(TemplateFit, RefusesBadOptionsAndInput) {
   refused([](TemplateFitOptions& o) { o.distance_start = std::nan(""); }, "template.distance_start");
   refused([](TemplateFitOptions& o) { o.window_px = -1; }, "template.window_px");
   refused([](TemplateFitOptions& o) { o.regularization = 0; }, "template.regularization");
+  refused([](TemplateFitOptions& o) { o.max_vertices = 100; }, "template.max_vertices");  // 162 vertices
   EXPECT_THROW(fit_template(sphere, {{cam, Image(32, 48, 1, 0.f)}}), InvalidArgument);
   EXPECT_THROW(fit_template(sphere, {{cam, Image(64, 48, 3, 0.f)}}), InvalidArgument);
   std::vector<TemplateFitView> bad = ok;
