@@ -50,6 +50,7 @@ check mvs_notemplate_mesh 0 'faces +[1-9]' -- "$HF" info "$T/notemplate/mesh.ply
 # Same input, same bytes.
 check mvs_again 0 'wrote' -- "$HF" mvs "$T/cap" -o "$T/again" --labels 32 --ablate noagg --views 0,1,2,3
 check mvs_deterministic 0 '' -- cmp "$T/noagg/points.ply" "$T/again/points.ply"
+check mvs_deterministic_mesh 0 '' -- cmp "$T/noagg/mesh.ply" "$T/again/mesh.ply"
 
 # Bad input: one clear line and an exit code.
 check bad_no_head 2 'needs --head' -- "$HF" mvs "$T/cap" -o "$T/x" --grow-strands
