@@ -342,10 +342,17 @@ MvsResult reconstruct_hair(const MvsInput& in, const MvsOptions& options, const 
 
   // 5. Fusion and the mesh.
   timer = Timer();
-  std::vector<FusionView> fv(n);
-  for (std::size_t i = 0; i < n; ++i)
-    fv[i] = {result.scene.views[i].camera, pyramids[i].levels[0].field, result.depths[i], result.costs[i]};
-  result.points = fuse_depth_maps(fv, options.fusion, &result.fusion);
+  {
+    std::vector<FusionView> fv(n);
+    for (std::size_t i = 0; i < n; ++i)
+      fv[i] = {result.scene.views[i].camera, pyramids[i].levels[0].field, result.depths[i], result.costs[i]};
+    result.points = fuse_depth_maps(fv, options.fusion, &result.fusion);
+  }
+  // What the views' stereo needed goes before the template fit's factor
+  // comes (at 1296x864 the pyramids and photos are about 0.9 GB).
+  std::vector<ViewPyramid>().swap(pyramids);
+  std::vector<Image>().swap(greys);
+  std::vector<Image>().swap(masks);
   // The depth maps keep what fusion kept (COLMAP's geometric filtering of
   // its depth maps, in spirit); the raw ones stay for evaluation.
   result.raw_depths = result.depths;

@@ -18,7 +18,8 @@
 //                    (robust to one view's outlier; along the normal so that
 //                    the template does not slide along itself and fold).
 //   deformation      x = argmin  w |L (x - x_prev)|^2 + sum_i c_i |x_i - t_i|^2
-//                    + eps |x - x_prev|^2, L the uniform (umbrella)
+//                    + eps |x - x_prev|^2 (x_prev: before the step; c_i = 1
+//                    with a target, else 0), L the uniform (umbrella)
 //                    Laplacian: its penalty on the displacement keeps the
 //                    template's detail (Li 2009's detail-preserving
 //                    regulariser, in Sorkine et al. 2004's Laplacian form),
