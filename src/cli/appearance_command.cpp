@@ -9,7 +9,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <iostream>
 
 #include "command.h"
 #include "hairfab/appearance/appearance_database.h"

@@ -18,7 +18,6 @@
 #include "hairfab/util/atomic_file.h"
 #include "hairfab/util/error.h"
 #include "hairfab/util/json.h"
-#include "hairfab/util/log.h"
 #include "hairfab/util/options.h"
 #include "hairfab/util/progress.h"
 #include "hairfab/util/timer.h"

@@ -14,7 +14,6 @@
 #include "hairfab/appearance/earth_movers_distance.h"
 #include "hairfab/appearance/signature_search.h"
 #include "hairfab/render/dual_reshade.h"
-#include "hairfab/render/dual_scattering.h"
 #include "hairfab/render/hair_scene.h"
 #include "hairfab/strands/geometric_noise.h"
 #include "hairfab/util/error.h"
@@ -238,9 +237,10 @@ AppearanceMatcher::AppearanceMatcher(std::span<const AppearanceDatabase> databas
                             "'" + db.hairstyle.name + "' holds no samples (an empty or "
                             "just-started build-db)",
                             InvalidArgument::kSentence);
-    auto& s = signatures_.emplace_back();
+    std::vector<ColorSignature> s;
     s.reserve(db.samples.size());
     for (const AppearanceSample& sample : db.samples) s.push_back(sample.feature);
+    indexes_.emplace_back(std::move(s));
   }
 }
 
@@ -248,7 +248,7 @@ AppearanceMatches AppearanceMatcher::match(const ColorSignature& photo, std::siz
   if (k == 0) throw InvalidArgument("top_k", "must be at least 1");
   AppearanceMatches out;
   for (std::size_t d = 0; d < databases_.size(); ++d) {
-    const auto nearest = nearest_signatures(photo, signatures_[d], std::max<std::size_t>(k, 2));
+    const auto nearest = indexes_[d].nearest(photo, std::max<std::size_t>(k, 2));
     out.per_database.push_back({d, nearest.front().index, nearest.front().distance});
     for (const SignatureMatch& m : nearest) out.overall.push_back({d, m.index, m.distance});
   }
@@ -260,8 +260,8 @@ AppearanceMatches AppearanceMatcher::match(const ColorSignature& photo, std::siz
   if (out.overall.size() >= 2 && out.overall[0].distance > 0) {
     const auto& a = out.overall[0];
     const auto& b = out.overall[1];
-    out.neighbour_ratio = earth_movers_distance(signatures_[a.database][a.sample],
-                                                signatures_[b.database][b.sample]) /
+    out.neighbour_ratio = earth_movers_distance(indexes_[a.database].signature(a.sample),
+                                                indexes_[b.database].signature(b.sample)) /
                           a.distance;
   }
   if (out.overall.size() > k) out.overall.resize(k);

@@ -16,6 +16,7 @@
 
 #include "hairfab/appearance/appearance_database.h"
 #include "hairfab/appearance/hair_feature.h"
+#include "hairfab/appearance/signature_search.h"
 #include "hairfab/core/image.h"
 #include "hairfab/util/fields.h"
 #include "hairfab/util/json.h"
@@ -128,7 +129,7 @@ class AppearanceMatcher {
 
  private:
   std::span<const AppearanceDatabase> databases_;
-  std::vector<std::vector<ColorSignature>> signatures_;
+  std::vector<SignatureIndex> indexes_;  // one per database: signatures and centroids, once
 };
 
 struct AppearanceRefineOptions {
