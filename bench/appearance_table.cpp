@@ -100,9 +100,7 @@ struct Errors {
   double noise = 0;    // |N_g - truth|
 };
 double fibre_colour_error(const AppearanceParams& a, const AppearanceParams& b) {
-  const Rgb ta = (-appearance_render_options(a).marschner.sigma_a).array().exp();
-  const Rgb tb = (-appearance_render_options(b).marschner.sigma_a).array().exp();
-  return double((ta - tb).cwiseAbs().mean());
+  return double((fibre_transmittance(a) - fibre_transmittance(b)).cwiseAbs().mean());
 }
 Errors errors(const AppearanceParams& e, const AppearanceParams& t) {
   return {std::hypot(e.eumelanin_hat - t.eumelanin_hat, e.pheomelanin_hat - t.pheomelanin_hat),

@@ -160,9 +160,7 @@ TEST(AppearanceEstimate, HeldOutMelaninErrorIsBounded) {
   // channel (dark hair hides its pheomelanin: m_hat2 is not identifiable
   // there, its colour is).
   const auto colour_error = [](const AppearanceParams& a, const AppearanceParams& b) {
-    const Rgb ta = (-appearance_render_options(a).marschner.sigma_a).array().exp();
-    const Rgb tb = (-appearance_render_options(b).marschner.sigma_a).array().exp();
-    return double((ta - tb).cwiseAbs().mean());
+    return double((fibre_transmittance(a) - fibre_transmittance(b)).cwiseAbs().mean());
   };
   std::vector<double> nn, chance;
   for (std::size_t j = 0; j < 10; ++j) {

@@ -49,6 +49,10 @@ HairRenderOptions appearance_render_options(const AppearanceParams& params,
   return base;
 }
 
+Rgb fibre_transmittance(const AppearanceParams& params) {
+  return (-bonneel_absorption(params.eumelanin(), params.pheomelanin())).array().exp();
+}
+
 std::string appearance_render_flags(const AppearanceParams& params, float illumination_scale) {
   using detail::format_float;
   return "--model marschner --melanin " + format_float(params.eumelanin()) + "," +

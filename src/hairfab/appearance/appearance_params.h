@@ -103,6 +103,11 @@ AppearanceParams sample_appearance_params(Rng& rng, const AppearanceRanges& rang
 HairRenderOptions appearance_render_options(const AppearanceParams& params,
                                             HairRenderOptions base = {});
 
+// The colour the melanins give one fibre, exp(-A) per channel: what a photo
+// shows of them (dark hair has no defined pheomelanin, this colour is
+// defined); the evaluation's and the tests' melanin error.
+Rgb fibre_transmittance(const AppearanceParams& params);
+
 // The `hairfab render` flags that draw `params`: "--model marschner
 // --melanin E,P --lobes R,TT,TRT --noise N --exposure S".
 std::string appearance_render_flags(const AppearanceParams& params, float illumination_scale);
